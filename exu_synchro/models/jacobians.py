@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["RELATIVE_STEP", "add_forward_difference_columns"]
@@ -30,12 +32,16 @@ def add_forward_difference_columns(force, q, v, columns, rows, d_q, d_v) -> None
     -----
     The step is ``RELATIVE_STEP * max(1, |x|)``: a relative step for large
     values (angles, speeds), an absolute one of 1e-7 (m, rad, m/s) near zero.
+    It points away from zero (the sign of ``x``, ``copysign`` so that ``-0.0``
+    steps down): a mirrored state (speeds and angles negated) then gets the
+    mirrored Jacobian, so it follows the mirrored Newton iterates and mirror
+    symmetry holds to round-off, not merely to the Newton tolerance.
     """
     base = force(q, v)
     for state, target in ((q, d_q), (v, d_v)):
         for column in columns:
             shifted = np.array(state, dtype=float)
-            step = RELATIVE_STEP * max(1.0, abs(shifted[column]))
+            step = math.copysign(RELATIVE_STEP * max(1.0, abs(shifted[column])), shifted[column])
             shifted[column] += step
             changed = force(shifted, v) if state is q else force(q, shifted)
             target[rows, column] += (changed - base) / step

@@ -92,7 +92,7 @@ PHASE_TABLE = (
     (
         "3a",
         "blocker transition, ring slides on the chamfer",
-        "x_s - x_r = c_0; phi_g - phi_r - x_r tan(beta)/R_ch = const",
+        "x_s - x_r = c_0; phi_g - phi_r - d x_r tan(beta)/R_ch = const",
         "dry cone T_c; splash",
         "slip back to zero -> 3b (synchronized); travel C closed first -> 3c (unsynchronized)",
         "3.29-3.31, A.1.27-A.1.30",
@@ -108,7 +108,7 @@ PHASE_TABLE = (
     (
         "3c",
         "engaging-teeth chamfers (post-synchronization or desynchronization)",
-        "x_s - x_r = c_0; phi_r - phi_g = const; phi_s - phi_g - s_e x_s tan(gamma)/R_e = const",
+        "x_s - x_r = c_0; phi_r - phi_g = const; phi_s - phi_g - d s_e x_s tan(gamma)/R_e = const",
         "splash",
         "engaging chamfer length x_eng travelled -> 4; sleeve pushed back (clash) -> failure",
         "3.34-3.37, A.1.34-A.1.39",
@@ -210,9 +210,10 @@ def seed000_phase_machine(
             Constraint("sleeve_ring_axial", row((xs, 1), (xr, -1)), hold, "x_s - x_r = const"),
             Constraint(
                 "blocker_chamfer",
-                row((xr, -kb), (phir, -1), (phig, 1)),
+                # the chamfer turns the ring back against its index direction d
+                row((xr, -direction * kb), (phir, -1), (phig, 1)),
                 hold,
-                "phi_g - phi_r - x_r tan(beta)/R_ch = const",
+                "phi_g - phi_r - d x_r tan(beta)/R_ch = const",
             ),
             Constraint("cone_stick", row((phis, -1), (phir, 1)), hold, "phi_r - phi_s = const"),
         )
@@ -307,9 +308,9 @@ def seed000_phase_machine(
         engagement_travel = case.engaging_teeth.engagement_travel
         constraints["engaging_chamfer"] = Constraint(
             "engaging_chamfer",
-            row((xs, -flank_sign * engaging_ratio), (phis, 1), (phig, -1)),
+            row((xs, -direction * flank_sign * engaging_ratio), (phis, 1), (phig, -1)),
             hold,
-            "phi_s - phi_g - s_e x_s tan(gamma)/R_e = const",
+            "phi_s - phi_g - d s_e x_s tan(gamma)/R_e = const",
         )
         constraints["gear_engaged"] = Constraint(
             "gear_engaged", row((phis, -1), (phig, 1)), hold, "phi_g - phi_s = const"

@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from .phase_machine import PHASE_TABLE, SEQUENCE, seed000_phase_machine
+from .jacobians import add_forward_difference_columns
 from .phases import Constraint, OutputSeries, Phase, PhaseModel, constant_rate, once_per_history
 from .synchronizer_laws import COORDINATES, PHIG, PHIR, PHIS, XR, XS, SynchronizerLaws
 
@@ -84,6 +85,19 @@ def build_synchronizer_model(case) -> PhaseModel:
 
         return force
 
+    def jacobian_function(phase):
+        """Forward differences of the phase's laws, given to Exudyn (its own differences are not mirror-symmetric)."""
+        force = force_function(phase)
+
+        def jacobian(t, q, v):
+            d_q, d_v = np.zeros((5, 5)), np.zeros((5, 5))
+            add_forward_difference_columns(
+                lambda q_, v_: np.asarray(force(t, q_, v_)), q, v, range(5), slice(None), d_q, d_v
+            )
+            return d_q, d_v
+
+        return jacobian
+
     descriptions = {row[0]: row[1] for row in PHASE_TABLE}
     phases = {
         name: Phase(
@@ -93,6 +107,7 @@ def build_synchronizer_model(case) -> PhaseModel:
             machine.events[name],
             descriptions[name],
             machine.entry_hooks.get(name),
+            jacobian=jacobian_function(name),
         )
         for name in SEQUENCE
     }

@@ -10,6 +10,7 @@ import pytest
 from exu_synchro.cases import parse_case
 from exu_synchro.cli import main
 from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts
+from exu_synchro.physics.dog_teeth import rebound
 
 CASES = Path(__file__).resolve().parents[3] / "cases"
 DETAILED = "robotized_2to3_cycloidal_detailed"
@@ -55,31 +56,68 @@ def test_handover_from_the_blocker_to_the_dog_teeth(detailed, case_data):
     assert np.allclose(v[meshing, phir], v[meshing, phig], atol=1e-6)
 
 
+def test_blocker_chamfer_turns_the_ring_back_on_an_upshift(detailed, case_data):
+    """On the 2->3 upshift the gear runs faster than the sleeve (d = -1): in 3a the chamfer turns the
+    ring back towards its index stop, ``d (phi_r - phi_g)`` falls from ``theta_ag`` by
+    ``tan(beta)/R_ch`` per metre of ring travel, and the gear is driven past the synchronous speed
+    the other way (seed 000's 3a mirrored: there the gear ends faster than the sleeve)."""
+    blocker = case_data(DETAILED)["synchronizer"]["blocker"]
+    ratio = math.tan(math.radians(blocker["chamfer_angle_deg"])) / blocker["chamfer_mean_radius_m"]
+    history = detailed.history
+    record = next(record for record in history.phases if record.name == "3a")
+    inside = (history.time >= record.start) & (history.time <= record.end)
+    q, v = history.positions[inside], history.velocities[inside]
+    xr, phis, phir, phig = (detailed.coordinate_names.index(name) for name in ("x_r", "phi_s", "phi_r", "phi_g"))
+    direction = -1.0
+    assert v[0, phig] > v[0, phis] - 1e-3  # synchronized from above: an upshift
+    index = direction * (q[:, phir] - q[:, phig])
+    np.testing.assert_allclose(index - index[0], -ratio * (q[:, xr] - q[0, xr]), atol=1e-9)
+    assert index[-1] < index[0]
+    assert v[-1, phig] < v[-1, phis]
+
+
 def test_strike_obeys_the_rebound_law_with_the_ring(detailed, case_data):
-    """Eqs. 22-23 with the masses that move while meshing: sleeve + fork + ring, gear + ring."""
+    """Eqs. 22-23 with the masses that move while meshing: sleeve + fork + ring, gear + ring.
+
+    The gear meets the teeth 13.6 rad/s slower than the sleeve (the blocker chamfer drove it past
+    the synchronous speed) at a small normal approach speed: the energy law asks for more
+    dissipation than a normal impulse can give, so the strike is the plastic limit and the teeth
+    slide along the flank (normal speed zero afterwards), the impulse along the flank normal.
+    """
     case = case_data(DETAILED)
     history = detailed.history
     names = detailed.coordinate_names
     xs, phis, phig = (names.index(name) for name in ("x_s", "phi_s", "phi_g"))
-    first = detailed.metrics["impacts"][0]["time"]
-    strike = next(impulse for impulse in history.impulses if impulse["time"] == first)
+    first = detailed.metrics["impacts"][0]
+    strike = next(impulse for impulse in history.impulses if impulse["time"] == first["time"])
     index = int(np.flatnonzero(np.isclose(history.time, strike["time"], rtol=0, atol=1e-12))[0])
     before = history.velocities[index]
     after = before + np.array(strike["velocity_jump"])
     mass = case["fork"]["mass_kg"] + case["synchronizer"]["ring"]["mass_kg"]
     inertia = detailed.metrics["reflected_inertia"] + case["synchronizer"]["ring"]["inertia_kgm2"]
-
-    def energy(velocity):
-        return 0.5 * mass * velocity[xs] ** 2 + 0.5 * inertia * (velocity[phig] - velocity[phis]) ** 2
-
-    assert energy(after) / energy(before) == pytest.approx(math.sqrt(case["dog_teeth"]["restitution"]), rel=1e-9)
     beta = math.radians(case["dog_teeth"]["tip_angle_deg"] / 2.0)
     radius = case["dog_teeth"]["impact_radius_mm"] * 1e-3
-    jump = after - before
-    assert abs(mass * jump[xs] / math.tan(beta)) == pytest.approx(
-        abs(inertia * (jump[phig] - jump[phis]) / radius), rel=1e-9
+    push = 1.0 if first["flank"] == "left" else -1.0  # gear speed positive in the push direction
+    law = rebound(
+        mass,
+        inertia,
+        radius,
+        beta,
+        case["dog_teeth"]["restitution"],
+        before[xs],
+        push * (before[phig] - before[phis]),
     )
-    assert jump[phis] == 0.0  # the sleeve keeps turning with the output shaft
+    assert law.plastic_limit
+    assert first["relative_speed"] == pytest.approx(law.approach_speed_m_s, rel=1e-9)
+    normal_speed_after = after[xs] * math.sin(beta) - radius * push * (after[phig] - after[phis]) * math.cos(beta)
+    assert normal_speed_after == pytest.approx(0.0, abs=1e-9 * law.approach_speed_m_s)
+    jump = after - before
+    # the slide's jump is the projection onto the flank constraint (a linear solve): 1e-8
+    assert abs(mass * jump[xs] / math.tan(beta)) == pytest.approx(
+        abs(inertia * (jump[phig] - jump[phis]) / radius), rel=1e-8
+    )
+    # the sleeve keeps turning with the output shaft (to the projection's round-off)
+    assert jump[phis] == pytest.approx(0.0, abs=1e-10 * abs(before[phis]))
 
 
 def test_without_oil_and_splash_it_reduces_to_the_simple_lock_up(case_data, run_case):
