@@ -1,12 +1,34 @@
-"""The façade a Python user and the command line share: ``simulate(case) -> ShiftResult``."""
+"""The façade a Python user and the command line share: ``simulate(case) -> ShiftResult``.
+
+A run is a result only if its numbers are finite and its energy balance
+closes (``simulation.energy_balance_tolerance``, 1e-3 by default): a run that
+misses the tolerance is repeated with the step halved (Exudyn) or the
+tolerances divided by 32 (RADAU5, fifth order: the error of a halved step),
+at most :data:`MAX_STEP_HALVINGS` times, and otherwise fails naming the phase
+where the balance opened.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
+import inspect
+import math
+
+import numpy as np
+
+from .cases import CaseError
 from .models import build_model
 from .results import RESULTS
-from .solvers import INTEGRATORS, SolverSettings, integrate
+from .results.energy import largest_phase_residual
+from .solvers import INTEGRATORS, SimulationError, SolverSettings, integrate
 
-__all__ = ["simulate", "exudyn_settings", "integrator_options"]
+__all__ = ["simulate", "exudyn_settings", "integrator_options", "MAX_STEP_HALVINGS"]
+
+#: how often a run whose energy balance does not close is repeated with a refined step
+MAX_STEP_HALVINGS = 2
+#: RADAU5 is of order 5: halving its steps divides its local error by 2**5
+_RADAU_TOLERANCE_FACTOR = 2.0**-5
 
 
 def exudyn_settings(case) -> SolverSettings:
@@ -30,6 +52,69 @@ def integrator_options(case, integrator: str, **options) -> dict:
     return options
 
 
+def _refined(integrator: str, options: dict, halvings: int) -> dict:
+    """``options`` with the step halved ``halvings`` times (RADAU5: the tolerances that correspond)."""
+    if halvings == 0:
+        return options
+    if integrator == "exudyn":
+        settings = options["settings"]
+        return {**options, "settings": dataclasses.replace(settings, step_size=settings.step_size / 2**halvings)}
+    defaults = {
+        name: parameter.default for name, parameter in inspect.signature(INTEGRATORS["radau"]).parameters.items()
+    }
+    factor = _RADAU_TOLERANCE_FACTOR**halvings
+    refined = dict(options)
+    for name in ("rtol", "atol", "velocity_atol"):
+        value = options.get(name, defaults[name])
+        if value is not None:
+            refined[name] = value * factor
+    return refined
+
+
+@contextlib.contextmanager
+def _failing_as(stage: str, time: float, what: str):
+    """Numerical errors of the FE statics and laws (cam_fem, physics) become a :class:`SimulationError`."""
+    try:
+        yield
+    except CaseError:
+        raise  # bad input found while building: exit 2, not a failed run
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as error:
+        raise SimulationError(stage, time, f"{what}: {error}") from error
+
+
+def _first_non_finite(result) -> tuple[str, float] | None:
+    """``(what, time)`` of the first non-finite series sample or summary value, or None."""
+    for name, values in result.series.items():
+        values = np.asarray(values)
+        if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
+            index = int(np.flatnonzero(~np.isfinite(values))[0])
+            return f"the series {name}", float(result.time[index])
+    for path, value in _numbers(result.metrics):
+        if not math.isfinite(value):
+            return f"the summary value {path}", float(result.time[-1])
+    return None
+
+
+def _numbers(value, path=""):
+    if isinstance(value, dict):
+        for key, item in value.items():
+            yield from _numbers(item, f"{path}.{key}" if path else str(key))
+    elif isinstance(value, (list, tuple)):
+        for index, item in enumerate(value):
+            yield from _numbers(item, f"{path}[{index}]")
+    elif isinstance(value, np.ndarray) and value.dtype.kind == "f":
+        for item in value.ravel():
+            yield path, float(item)
+    elif isinstance(value, (float, np.floating)):
+        yield path, float(value)
+
+
+def _phase_at(result, time: float) -> str:
+    names = result.history.phase_names()
+    index = min(int(np.searchsorted(result.history.time, time)), len(names) - 1)
+    return str(names[index])
+
+
 def simulate(case, integrator: str = "exudyn", **options):
     """Run a validated case with the named integrator and return its :class:`~exu_synchro.results.ShiftResult`.
 
@@ -42,9 +127,43 @@ def simulate(case, integrator: str = "exudyn", **options):
         RADAU5 on the constraint-reduced phases (reference).
     **options
         Passed to the integrator (e.g. ``settings`` for Exudyn, ``rtol`` for RADAU5).
+
+    Raises
+    ------
+    SimulationError
+        If the run fails, gives a non-finite number, or its energy balance
+        does not close within the case's tolerance after
+        :data:`MAX_STEP_HALVINGS` refinements (module docstring).
     """
     if integrator not in INTEGRATORS:
         raise ValueError(f"unknown integrator {integrator!r}; choose one of {tuple(INTEGRATORS)}")
-    model = build_model(case)
-    history = integrate(model, integrator, **integrator_options(case, integrator, **options))
-    return RESULTS[case.kind](case, model, history)
+    tolerance = case.simulation.energy_balance_tolerance
+    base_options = integrator_options(case, integrator, **options)
+    for halvings in range(MAX_STEP_HALVINGS + 1):
+        with _failing_as("set-up", 0.0, "the model cannot be built"):
+            model = build_model(case)  # a built model keeps its run state: one model per integration
+        history = integrate(model, integrator, **_refined(integrator, base_options, halvings))
+        with _failing_as("evaluation", float(history.time[-1]), "the results cannot be evaluated"):
+            result = RESULTS[case.kind](case, model, history)
+        non_finite = _first_non_finite(result)
+        if non_finite is not None:
+            what, time = non_finite
+            raise SimulationError(
+                _phase_at(result, time),
+                time,
+                f"{what} is not finite (an input at the edge of its range, or a law evaluated outside its domain)",
+            )
+        error = result.metrics["energy_balance_error"]
+        if error <= tolerance:
+            result.metrics["step_halvings"] = halvings
+            return result
+    phase, start, residual = largest_phase_residual(model, history)
+    refinement = "step" if integrator == "exudyn" else "RADAU5 tolerances (as for a halved step)"
+    raise SimulationError(
+        phase,
+        start,
+        f"the energy balance does not close: error {error:.2e} > simulation.energy_balance_tolerance "
+        f"{tolerance:g} with the {refinement} halved {MAX_STEP_HALVINGS} times; {residual:.3g} J of the "
+        f"residual opened in phase {phase} (a stiff contact or impact not resolved by the step: try a "
+        "smaller simulation.step_size_ms or less numerical damping)",
+    )

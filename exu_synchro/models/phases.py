@@ -440,6 +440,9 @@ class PhaseModel:
                 setattr(self, name, np.zeros((n, n)))
         self.initial_positions = np.asarray(self.initial_positions, dtype=float)
         self.initial_velocities = np.asarray(self.initial_velocities, dtype=float)
+        for name in ("mass_matrix", "stiffness_matrix", "damping_matrix", "initial_positions", "initial_velocities"):
+            if not np.all(np.isfinite(getattr(self, name))):
+                raise ValueError(f"the {name.replace('_', ' ')} is not finite (an input at the edge of its range?)")
         if self.initial_phase not in self.phases:
             raise ValueError(f"initial phase {self.initial_phase!r} is not declared")
         for phase in self.phases.values():

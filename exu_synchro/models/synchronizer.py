@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .phase_machine import PHASE_TABLE, SEQUENCE, seed000_phase_machine
 from .jacobians import add_forward_difference_columns
+from .phase_machine import PHASE_TABLE, SEQUENCE, seed000_phase_machine
 from .phases import Constraint, OutputSeries, Phase, PhaseModel, constant_rate, once_per_history
 from .synchronizer_laws import COORDINATES, PHIG, PHIR, PHIS, XR, XS, SynchronizerLaws
 

@@ -11,22 +11,67 @@ The relative error divides by the energy throughput, ``sum |W_i| +
 |E_impulsive|``: every flow in or out counts once, so a run whose input is
 all dissipated is not judged against a near-zero net change. A run without
 any flow has error 0.
+
+Phase by phase, the residual of each integral of the powers (the samples of
+one phase between two velocity jumps) is its own change of ``T + V`` minus
+its work; what the jumps leave (their kinetic energy change against the
+loss booked for them) is the rest. :func:`largest_phase_residual` names the
+phase where a balance that does not close opened.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
-__all__ = ["energy_residual", "energy_balance_error", "kinetic_energy_change"]
+__all__ = [
+    "energy_residual",
+    "energy_balance_error",
+    "kinetic_energy_change",
+    "phase_residuals",
+    "largest_phase_residual",
+]
+
+
+def _mechanical_energy(model, history, sample: int) -> float:
+    """``T + V`` [J] of the linear parts at one sample."""
+    q, v = history.positions[sample], history.velocities[sample]
+    return float(0.5 * v @ model.mass_matrix @ v + 0.5 * q @ model.stiffness_matrix @ q)
 
 
 def energy_residual(model, history) -> float:
     """The residual [J] of the energy balance of ``history`` (a run of ``model``)."""
-    q, v = history.positions, history.velocities
-    kinetic = [0.5 * v[i] @ model.mass_matrix @ v[i] for i in (0, -1)]
-    elastic = [0.5 * q[i] @ model.stiffness_matrix @ q[i] for i in (0, -1)]
     works: Mapping[str, float] = history.supplied_work
-    return (kinetic[1] - kinetic[0]) + (elastic[1] - elastic[0]) - sum(works.values()) + history.impulsive_energy_loss
+    change = _mechanical_energy(model, history, -1) - _mechanical_energy(model, history, 0)
+    return change - sum(works.values()) + history.impulsive_energy_loss
+
+
+def phase_residuals(model, history) -> dict[int, float]:
+    """``{phase record index: residual [J]}`` of the integrals of the powers, and ``-1``: the jumps' rest.
+
+    The values add up to :func:`energy_residual`.
+    """
+    residuals: dict[int, float] = {}
+    for segment in history.work_segments:
+        change = _mechanical_energy(model, history, segment.stop - 1) - _mechanical_energy(
+            model, history, segment.start
+        )
+        residuals[segment.record] = residuals.get(segment.record, 0.0) + change - segment.work
+    residuals[-1] = energy_residual(model, history) - sum(residuals.values())
+    return residuals
+
+
+def largest_phase_residual(model, history) -> tuple[str, float, float]:
+    """``(where, time [s], residual [J])`` of the largest share of the residual.
+
+    ``where`` names the phase (engine phase name), or ``"the phase switches"``
+    when the velocity jumps left the largest rest; ``time`` is the phase's
+    start (the end of the run for the switches).
+    """
+    record, residual = max(phase_residuals(model, history).items(), key=lambda item: abs(item[1]))
+    if record < 0:
+        return "the phase switches", float(history.time[-1]), residual
+    phase = history.phases[record]
+    return phase.name, float(phase.start), residual
 
 
 def energy_balance_error(model, history) -> float:

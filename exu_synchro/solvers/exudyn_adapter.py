@@ -57,6 +57,7 @@ import exudyn.itemInterface as items  # noqa: E402
 from exudyn.advancedUtilities import CreateSymbolicUserFunction  # noqa: E402
 
 from ..models.phases import StepState, hold  # noqa: E402
+from .history import SimulationError  # noqa: E402
 from .settings import SolverSettings  # noqa: E402
 
 __all__ = ["ExudynSystem", "SolverSettings"]
@@ -544,9 +545,30 @@ class ExudynSystem:
         self.mbs.SetRenderEngineStopFlag(False)
         # the Newton matrix M/(beta h^2) + ... depends on h: a reused one diverges for short steps
         self.mbs.solverSignalJacobianUpdate = True
-        converged = self._solver.SolveSteps(self.mbs, self._simulation)
+        converged = self._solve_steps(t)
         self.mbs.systemData.SetSystemState(self.mbs.systemData.GetSystemState(), exu.ConfigurationType.Initial)
         return bool(converged)
+
+    def _solve_steps(self, t: float) -> bool:
+        """Exudyn's ``SolveSteps``; its numerical failures become a :class:`SimulationError`.
+
+        A singular Jacobian (a stiffness or mass at the edge of its range) or a
+        force law evaluated outside its domain (``ValueError``,
+        ``ArithmeticError`` raised in a callback) is a failed run; any other
+        exception raised in a callback is a bug and propagates as it is.
+        """
+        try:
+            return self._solver.SolveSteps(self.mbs, self._simulation)
+        except exu.ExudynError as error:
+            cause = error.__cause__
+            if cause is not None and not isinstance(cause, (ValueError, ArithmeticError)):
+                raise cause from error
+            detail = str(cause) if cause is not None else str(error).strip().splitlines()[0]
+            raise SimulationError(
+                self.phase or "(start)",
+                t,
+                f"Exudyn stopped: {detail} (a stiffness, mass or step at the edge of its range?)",
+            ) from error
 
     def run(self, t: float, end_time: float, observer) -> bool:
         """Step at the standard size from ``t`` towards ``end_time`` inside Exudyn's own loop.
@@ -563,7 +585,7 @@ class ExudynSystem:
         # a PreStep returning False raises Exudyn's stop flag, which would end every later run at once
         self.mbs.SetRenderEngineStopFlag(False)
         try:
-            converged = self._solver.SolveSteps(self.mbs, self._simulation)
+            converged = self._solve_steps(t)
         finally:
             self._observer = None
         self.mbs.systemData.SetSystemState(self.mbs.systemData.GetSystemState(), exu.ConfigurationType.Initial)

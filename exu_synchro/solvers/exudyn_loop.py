@@ -215,11 +215,13 @@ def _shorter_step(system, watch, step_size, phase, events, recorder):
         trial *= 0.5
         if _trial_step(system, watch, trial, phase, events, recorder):
             return
+    state = watch["state"]
+    if not np.all(np.isfinite(system.model.applied_force(phase, state.t + trial, state.q, state.v))):
+        likely = "the applied forces are not finite there: a law evaluated outside its domain"
+    else:
+        likely = "a force law discontinuous in the state, or a locked mechanism"
     raise SimulationError(
-        phase,
-        watch["t"],
-        f"Newton iteration did not converge even at a step of "
-        f"{trial:.1e} s (a force law discontinuous in the state, or a locked mechanism)",
+        phase, watch["t"], f"Newton iteration did not converge even at a step of {trial:.1e} s ({likely})"
     )
 
 

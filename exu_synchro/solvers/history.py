@@ -14,7 +14,7 @@ import numpy as np
 
 from ..models.phases import PhaseModel, StepState
 
-__all__ = ["SimulationError", "PhaseRecord", "IntegratorStats", "RawHistory", "Recorder"]
+__all__ = ["SimulationError", "PhaseRecord", "IntegratorStats", "WorkSegment", "RawHistory", "Recorder"]
 
 
 class SimulationError(RuntimeError):
@@ -48,6 +48,16 @@ class IntegratorStats:
     atol: float | None = None
 
 
+@dataclass(frozen=True)
+class WorkSegment:
+    """One integral of the powers: samples ``start:stop`` of phase record ``record`` and the work done [J]."""
+
+    record: int
+    start: int
+    stop: int
+    work: float
+
+
 @dataclass
 class RawHistory:
     """Histories produced by an integrator (one row per accepted step or sample)."""
@@ -67,6 +77,7 @@ class RawHistory:
     wall_time: float
     steps: int
     stats: IntegratorStats = field(default_factory=IntegratorStats)
+    work_segments: list[WorkSegment] = field(default_factory=list)
 
     def phase_names(self) -> np.ndarray:
         """Name of the phase at every sample."""
@@ -116,7 +127,8 @@ class Recorder:
                     powers[key] = np.broadcast_to(np.asarray(power, dtype=float), t.shape)
             else:
                 samples = [model.power_terms(t[i], q[i], v[i], phase) for i in range(t.size)]
-                for key in set().union(*samples):
+                # sorted: the same keys in the same order (and the same sums) on every run
+                for key in sorted(set().union(*samples)):
                     powers[key] = np.array([sample.get(key, 0.0) for sample in samples])
         if self._has_damping:
             powers["linear_damping"] = -np.sum((v @ model.damping_matrix) * v, axis=1)
@@ -126,29 +138,36 @@ class Recorder:
             if phase in compiled.phases:
                 powers[compiled.name] = powers.get(compiled.name, 0.0) + compiled.power(q, v)
         constraints = np.zeros(t.size)
-        for name in set().union(*multipliers):
+        for name in sorted(set().union(*multipliers)):
             forces = np.array([sample.get(name, 0.0) for sample in multipliers])
             constraints += forces * (v @ self._rows[name])
         powers["constraints"] = constraints
         return powers
 
-    def supplied_work(self, t: np.ndarray, q: np.ndarray, v: np.ndarray) -> dict[str, float]:
+    def supplied_work(self, t: np.ndarray, q: np.ndarray, v: np.ndarray) -> tuple[dict[str, float], list]:
         """Work [J] of every named source: the trapezoidal integral of its power over each phase.
 
-        ``t``, ``q``, ``v`` are the recorded samples stacked.
+        ``t``, ``q``, ``v`` are the recorded samples stacked. Also returns the
+        :class:`WorkSegment` of every integral, so that the energy balance can
+        be closed phase by phase.
         """
         work: dict[str, float] = {}
+        segments = []
         bounds = self._integral_starts + [t.size]
         for start, stop in zip(bounds[:-1], bounds[1:]):
             if stop - start < 2:
                 continue
-            phase = self.phases[self.phase_index[start]].name
+            record = int(self.phase_index[start])
             part = slice(start, stop)
-            powers = self._powers(t[part], q[part], v[part], self.multipliers[part], phase)
+            powers = self._powers(t[part], q[part], v[part], self.multipliers[part], self.phases[record].name)
             dt = np.diff(t[part])
+            segment_work = 0.0
             for key, power in powers.items():
-                work[key] = work.get(key, 0.0) + float(np.sum(0.5 * dt * (power[1:] + power[:-1])))
-        return work
+                value = float(np.sum(0.5 * dt * (power[1:] + power[:-1])))
+                work[key] = work.get(key, 0.0) + value
+                segment_work += value
+            segments.append(WorkSegment(record, start, stop, segment_work))
+        return dict(sorted(work.items())), segments
 
     def begin_phase(self, name: str, t: float):
         self.phases.append(PhaseRecord(name, t, t, ""))
@@ -183,6 +202,7 @@ class Recorder:
         names = list(self.model.constraints)
         multipliers = {name: np.array([row.get(name, 0.0) for row in self.multipliers]) for name in names}
         t, q, v = np.array(self.time), np.array(self.positions), np.array(self.velocities)
+        work, segments = self.supplied_work(t, q, v)
         return RawHistory(
             integrator=self.integrator,
             coordinate_names=tuple(self.model.coordinate_names),
@@ -194,7 +214,8 @@ class Recorder:
             phases=self.phases,
             impulsive_energy_loss=self.impulsive_loss,
             impulses=self.impulses,
-            supplied_work=self.supplied_work(t, q, v),
+            supplied_work=work,
+            work_segments=segments,
             events=self.events,
             wall_time=wall_time,
             steps=steps,

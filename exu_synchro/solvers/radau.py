@@ -156,21 +156,30 @@ def integrate_radau(
             tolerances = np.concatenate(
                 [np.full(reduced.free, atol), np.full(reduced.free, atol if velocity_atol is None else velocity_atol)]
             )
-            solution = solve_ivp(
-                reduced.rhs,
-                (t, model.end_time),
-                reduced.reduce(t, q, v),
-                method="Radau",
-                rtol=rtol,
-                atol=tolerances,
-                max_step=max_step,
-                events=event_functions,
-                dense_output=True,
-                jac=jacobian,
-            )
+            try:
+                solution = solve_ivp(
+                    reduced.rhs,
+                    (t, model.end_time),
+                    reduced.reduce(t, q, v),
+                    method="Radau",
+                    rtol=rtol,
+                    atol=tolerances,
+                    max_step=max_step,
+                    events=event_functions,
+                    dense_output=True,
+                    jac=jacobian,
+                )
+            except (ValueError, ArithmeticError, np.linalg.LinAlgError) as error:
+                # a non-finite state or a singular Newton matrix inside scipy's step
+                raise SimulationError(
+                    phase, t, f"RADAU5 stopped: {error} (a stiffness, mass or speed at the edge of its range?)"
+                ) from error
             steps += solution.t.size - 1
             if solution.status == -1:
-                raise SimulationError(phase, float(solution.t[-1]), f"RADAU5 failed: {solution.message}")
+                t_failed, y_failed = float(solution.t[-1]), solution.y[:, -1]
+                finite = np.all(np.isfinite(reduced.rhs(t_failed + max_step, y_failed)))
+                likely = "" if finite else " (the forces are not finite there: a law evaluated outside its domain)"
+                raise SimulationError(phase, t_failed, f"RADAU5 failed: {solution.message}{likely}")
             t_end = float(solution.t[-1])
             for t_sample in np.arange(t + output_interval, t_end, output_interval):
                 sample, _ = reduced.state(t_sample, solution.sol(t_sample))

@@ -1,0 +1,109 @@
+"""The façade's gates: a result is finite and its energy balance closes, or the run fails naming the phase."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from exu_synchro import simulate
+from exu_synchro import simulation as simulation_module
+from exu_synchro.cases import parse_case
+from exu_synchro.models import build_model
+from exu_synchro.models.synchronizer_laws import SynchronizerLaws
+from exu_synchro.results.energy import energy_residual, largest_phase_residual, phase_residuals
+from exu_synchro.solvers import SimulationError, integrate
+
+
+def _case(data):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the seed's Table 1 cone wedges; the warning is tested elsewhere
+        return parse_case(data)
+
+
+def test_phase_residuals_add_up_to_the_residual(case_data):
+    case = _case(case_data("generic_synchronizer"))
+    model = build_model(case)
+    history = integrate(model, "exudyn", **simulation_module.integrator_options(case, "exudyn"))
+    residuals = phase_residuals(model, history)
+    assert sum(residuals.values()) == pytest.approx(energy_residual(model, history), abs=1e-12)
+    assert set(residuals) - {-1} <= set(range(len(history.phases)))
+    phase, start, residual = largest_phase_residual(model, history)
+    assert abs(residual) == max(abs(value) for value in residuals.values())
+    assert phase == "the phase switches" or start in [record.start for record in history.phases]
+
+
+def test_a_balance_that_closes_after_one_halving_is_a_result(case_data):
+    """Without numerical damping (spectral radius 0) the shipped 2->3 step leaves 3.3e-3; half the step closes it."""
+    data = case_data("robotized_2to3_cycloidal")
+    data["simulation"]["spectral_radius"] = 0.0
+    result = simulate(_case(data))
+    assert result.metrics["step_halvings"] == 1
+    assert result.metrics["energy_balance_error"] <= 1e-3
+
+
+def test_the_shipped_case_needs_no_halving(case_data):
+    result = simulate(_case(case_data("generic_synchronizer")))
+    assert result.metrics["step_halvings"] == 0
+
+
+@pytest.mark.parametrize("integrator", ["exudyn", "radau"])
+def test_a_balance_that_never_closes_fails_naming_the_phase(case_data, integrator):
+    data = case_data("generic_synchronizer")
+    data["simulation"]["energy_balance_tolerance"] = 1e-9  # below what either integrator reaches
+    with pytest.raises(SimulationError) as failure:
+        simulate(_case(data), integrator)
+    message = str(failure.value)
+    assert "energy balance does not close" in message
+    assert "simulation.energy_balance_tolerance" in message
+    assert failure.value.phase in message
+    assert math.isfinite(failure.value.time)
+
+
+def test_a_non_finite_series_is_refused(case_data, monkeypatch):
+    results = dict(simulation_module.RESULTS)
+
+    def poisoned(case, model, history):
+        result = results[case.kind](case, model, history)
+        result.series["shift_force"] = np.where(result.time > 0.05, np.nan, result.series["shift_force"])
+        return result
+
+    monkeypatch.setitem(simulation_module.RESULTS, "synchronizer", poisoned)
+    with pytest.raises(SimulationError, match="shift_force is not finite") as failure:
+        simulate(_case(case_data("generic_synchronizer")))
+    assert failure.value.time == pytest.approx(0.05, abs=1e-3)
+
+
+def _forced_fork_stiffness(case_data, value):
+    """The 2->3 shift with a fork stiffness the schema refuses (forced past validation)."""
+    case = _case(case_data("robotized_2to3_cycloidal"))
+    return case.model_copy(update={"fork": case.fork.model_copy(update={"axial_stiffness_N_m": value})})
+
+
+@pytest.mark.parametrize("integrator", ["exudyn", "radau"])
+def test_a_non_finite_model_is_a_failed_set_up_not_a_traceback(case_data, integrator):
+    with pytest.raises(SimulationError, match="stiffness matrix is not finite") as failure:
+        simulate(_forced_fork_stiffness(case_data, math.inf), integrator)
+    assert failure.value.phase == "set-up"
+
+
+def test_a_singular_newton_matrix_is_a_failed_run_not_a_traceback(case_data):
+    """A fork stiffness of 1e300 N/m makes Exudyn's Newton matrix singular in the first step."""
+    with pytest.raises(SimulationError, match="Exudyn stopped") as failure:
+        simulate(_forced_fork_stiffness(case_data, 1e300), "exudyn")
+    assert failure.value.phase == "I"
+
+
+@pytest.mark.parametrize("integrator", ["exudyn", "radau"])
+def test_a_force_law_giving_nan_is_a_failed_run_not_a_traceback(case_data, integrator, monkeypatch):
+    """A law that returns NaN mid-run (poisoned here) stops the run with the phase and the time."""
+    laws = SynchronizerLaws.force
+
+    def poisoned(self, phase, t, *arguments):
+        force = np.asarray(laws(self, phase, t, *arguments), dtype=float)
+        return force * np.nan if t > 0.02 else force
+
+    monkeypatch.setattr(SynchronizerLaws, "force", poisoned)
+    with pytest.raises(SimulationError, match="not finite there") as failure:
+        simulate(_case(case_data("generic_synchronizer")), integrator)
+    assert failure.value.time == pytest.approx(0.02, abs=2e-3)
