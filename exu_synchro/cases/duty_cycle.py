@@ -10,9 +10,20 @@ from __future__ import annotations
 import copy
 from typing import Literal
 
-from pydantic import Field, PositiveFloat, PositiveInt, model_validator
+from pydantic import Field, model_validator
 
 from .base import CaseModel
+from .limits import (
+    MAX_DESCRIPTION_LENGTH,
+    MAX_NAME_LENGTH,
+    MAX_SCHEDULE_LINES,
+    CaseName,
+    Description,
+    GearNumber,
+    Label,
+    VehicleSpeedKmh,
+    bounded,
+)
 
 __all__ = ["ScheduledShift", "DutyCycle", "shift_case_data"]
 
@@ -20,15 +31,15 @@ __all__ = ["ScheduledShift", "DutyCycle", "shift_case_data"]
 class ScheduledShift(CaseModel):
     """One line of the shift schedule: gears, vehicle speed and how often it happens."""
 
-    from_gear: int = Field(ge=1, le=6)
-    to_gear: int = Field(ge=1, le=6)
-    vehicle_speed_kmh: PositiveFloat
-    count: PositiveInt
+    from_gear: GearNumber
+    to_gear: GearNumber
+    vehicle_speed_kmh: VehicleSpeedKmh
+    count: bounded(1, 10**9, "", "shifts per counts basis (a car shifts about 1e6 times in its life)", integer=True)
 
     @model_validator(mode="after")
     def _different_gears(self):
         if self.from_gear == self.to_gear:
-            raise ValueError("from_gear and to_gear must differ")
+            raise ValueError("to_gear: must differ from from_gear")
         return self
 
     @property
@@ -40,10 +51,10 @@ class DutyCycle(CaseModel):
     """A shift schedule with counts (``kind = "duty_cycle"``); applied to each compared case."""
 
     kind: Literal["duty_cycle"]
-    name: str
-    description: str
-    counts_basis: str
-    shift: list[ScheduledShift] = Field(min_length=1)
+    name: CaseName
+    description: Description
+    counts_basis: Label
+    shift: list[ScheduledShift] = Field(min_length=1, max_length=MAX_SCHEDULE_LINES)
 
     @model_validator(mode="after")
     def _no_repeated_line(self):
@@ -52,7 +63,7 @@ class DutyCycle(CaseModel):
             key = (entry.from_gear, entry.to_gear, entry.vehicle_speed_kmh)
             if key in seen:
                 raise ValueError(
-                    f"shift {index} repeats shift {seen[key]} ({entry.label} at "
+                    f"shift.{index}: repeats shift {seen[key]} ({entry.label} at "
                     f"{entry.vehicle_speed_kmh} km/h): add the counts into one line"
                 )
             seen[key] = index
@@ -60,11 +71,17 @@ class DutyCycle(CaseModel):
 
 
 def shift_case_data(base: dict, shift: ScheduledShift) -> dict:
-    """The TOML data of ``base`` (a gearshift case) with the gears and speed of a scheduled shift."""
+    """The TOML data of ``base`` (a gearshift case) with the gears and speed of a scheduled shift.
+
+    The shift's name and description get the shift appended, the base's cut so that they
+    stay within the limits of a case (:mod:`~exu_synchro.cases.limits`).
+    """
     data = copy.deepcopy(base)
-    data["name"] = f"{base['name']}@{shift.from_gear}to{shift.to_gear}_{shift.vehicle_speed_kmh:g}kmh"
+    name_tail = f"@{shift.from_gear}to{shift.to_gear}_{shift.vehicle_speed_kmh:g}kmh"
+    data["name"] = base["name"][: MAX_NAME_LENGTH - len(name_tail)] + name_tail
+    description_tail = f" [duty cycle: {shift.label} at {shift.vehicle_speed_kmh:g} km/h]"
     data["description"] = (
-        f"{base.get('description', '')} [duty cycle: {shift.label} at {shift.vehicle_speed_kmh:g} km/h]"
+        base.get("description", "")[: MAX_DESCRIPTION_LENGTH - len(description_tail)] + description_tail
     )
     data["gearbox"].update(from_gear=shift.from_gear, to_gear=shift.to_gear, vehicle_speed_kmh=shift.vehicle_speed_kmh)
     return data

@@ -9,9 +9,27 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, PositiveFloat, model_validator
+from pydantic import Field, model_validator
 
+from ..physics import friction
 from .base import CaseModel
+from .limits import (
+    MAX_END_TIME_MS,
+    MAX_TABLE_POINTS,
+    CaseName,
+    ChamferAngleDeg,
+    Description,
+    DurationMs,
+    InertiaKgm2,
+    ShaftSpeedRpm,
+    ShiftForceN,
+    SleeveMassKg,
+    SlidingForceN,
+    SplashNms,
+    SynchronizerRadiusM,
+    TravelMm,
+    bounded,
+)
 from .sections import Blocker, Clearances, Cone, Detent, Oil, RingBody, Simulation
 
 __all__ = ["SynchronizerCase", "ShiftForceTable"]
@@ -23,52 +41,54 @@ class Control(CaseModel):
         "prescribed in phases 1, 3, 4 and force in 2; C: as B with the "
         "gear speed prescribed in phase 2"
     )
-    sleeve_axial_speed_m_s: PositiveFloat
-    synchronization_ramp_ms: PositiveFloat
+    sleeve_axial_speed_m_s: bounded(1e-3, 5.0, "m/s", "sleeves move at 0.05-0.5 m/s while shifting")
+    synchronization_ramp_ms: DurationMs
 
 
 class Sleeve(CaseModel):
-    mass_kg: PositiveFloat
-    inertia_kgm2: PositiveFloat
-    speed_rpm: float
-    sliding_friction_N: float = Field(ge=0.0)
-    splash_coefficient_Nms: float = Field(ge=0.0)
+    mass_kg: SleeveMassKg
+    inertia_kgm2: InertiaKgm2
+    speed_rpm: ShaftSpeedRpm
+    sliding_friction_N: SlidingForceN
+    splash_coefficient_Nms: SplashNms
 
 
 class Ring(RingBody):
-    initial_speed_rpm: float
+    initial_speed_rpm: ShaftSpeedRpm
 
 
 class Gear(CaseModel):
-    inertia_kgm2: PositiveFloat
-    speed_rpm: float
-    splash_coefficient_Nms: float = Field(ge=0.0)
+    inertia_kgm2: InertiaKgm2
+    speed_rpm: ShaftSpeedRpm
+    splash_coefficient_Nms: SplashNms
 
 
 class EngagingTeeth(CaseModel):
-    mean_radius_m: PositiveFloat
-    chamfer_angle_deg: float = Field(gt=0.0, lt=90.0)
-    chamfer_length_mm: PositiveFloat
+    mean_radius_m: SynchronizerRadiusM
+    chamfer_angle_deg: ChamferAngleDeg
+    chamfer_length_mm: TravelMm
     flank: Literal["post_synchronization", "desynchronization"]
-    engagement_travel_mm: PositiveFloat
+    engagement_travel_mm: TravelMm
+
+
+#: a time of the shift-force table [ms]
+_TableTimeMs = bounded(0.0, MAX_END_TIME_MS, "ms", "the table covers a shift: 0 to a minute")
 
 
 class ShiftForceTable(CaseModel):
     """Piecewise-linear shift force F_s(t); held at the last value after the last point."""
 
-    time_ms: list[float]
-    force_N: list[float]
+    time_ms: list[_TableTimeMs] = Field(min_length=1, max_length=MAX_TABLE_POINTS)
+    force_N: list[ShiftForceN] = Field(min_length=1, max_length=MAX_TABLE_POINTS)
 
     @model_validator(mode="after")
     def _consistent(self):
-        if len(self.time_ms) != len(self.force_N) or len(self.time_ms) < 1:
-            raise ValueError("time_ms and force_N must be non-empty lists of the same length")
+        if len(self.time_ms) != len(self.force_N):
+            raise ValueError(f"force_N: {len(self.force_N)} forces for {len(self.time_ms)} times (one force per time)")
         if any(b <= a for a, b in zip(self.time_ms, self.time_ms[1:])):
-            raise ValueError("time_ms must be strictly increasing")
+            raise ValueError("time_ms: must be strictly increasing")
         if self.time_ms[0] != 0.0:
-            raise ValueError("time_ms must start at 0")
-        if any(force < 0.0 for force in self.force_N):
-            raise ValueError("force_N must not be negative (the actuator pushes towards the gear)")
+            raise ValueError("time_ms: must start at 0")
         return self
 
 
@@ -76,8 +96,8 @@ class SynchronizerCase(CaseModel):
     """A generic cone synchronizer run (seed 000)."""
 
     kind: Literal["synchronizer"]
-    name: str
-    description: str
+    name: CaseName
+    description: Description
     control: Control
     sleeve: Sleeve
     ring: Ring
@@ -93,17 +113,31 @@ class SynchronizerCase(CaseModel):
 
     @model_validator(mode="after")
     def _can_synchronize(self):
+        """The largest table force must hold the splash drag near zero slip, within the synchronized speed.
+
+        In phase 2 the ring (splined to the gear) is driven by the regularized cone
+        torque and braked by the ring's and the gear's splash drag, which near
+        synchronization is ``(C_r + C_g) |omega_s|``; it opposes the approach when
+        the gear must speed up in the direction it turns (``omega_s (omega_s -
+        omega_g) > 0``). The largest force of the table is an upper bound of the
+        pressing force, so a refusal is certain. Problem C prescribes the slip in
+        phase 2: nothing to check.
+        """
         if self.gear.speed_rpm == self.sleeve.speed_rpm:
             raise ValueError("gear.speed_rpm: equals sleeve.speed_rpm: nothing to synchronize")
-        if self.control.problem != "C":
-            peak_torque = self.cone.torque_lever * max(self.shift_force.force_N)
-            # at synchronization ring and gear turn with the sleeve; their splash drag must be overcome
-            drag_torque = (self.gear.splash_coefficient + self.ring.splash_coefficient) * abs(self.sleeve.speed)
-            if self.sleeve.speed_rpm > self.gear.speed_rpm and peak_torque <= drag_torque:
-                raise ValueError(
-                    f"shift_force.force_N: the largest force gives a cone torque of {peak_torque:.3g} "
-                    "N m, "
-                    f"not more than the splash drag {drag_torque:.3g} N m at the sleeve speed: "
-                    "the gear can never be synchronized"
-                )
+        self.cone.warn_if_wedging("cone")
+        if self.control.problem == "C":
+            return self
+        sleeve_speed, gear_speed = self.sleeve.speed, self.gear.speed
+        if sleeve_speed * (sleeve_speed - gear_speed) <= 0.0:
+            return self  # the drag helps the gear towards the sleeve speed
+        capacity = self.cone.torque_lever * max(self.shift_force.force_N)
+        drag = (self.gear.splash_coefficient + self.ring.splash_coefficient) * abs(sleeve_speed)
+        stall = friction.regularized_stall_slip(capacity, drag, self.cone.regularization_speed)
+        if stall == float("inf"):
+            raise ValueError(
+                f"shift_force.force_N: the largest force gives a cone torque of {capacity:.3g} N m, not more "
+                f"than the splash drag {drag:.3g} N m at the sleeve speed: the gear can never be synchronized"
+            )
+        self.cone.require_synchronizing(stall, drag, "cone")
         return self

@@ -23,6 +23,7 @@ __all__ = [
     "viscous_drag_torque",
     "regularized_coulomb",
     "regularized_coulomb_slope",
+    "regularized_stall_slip",
     "dry_cone_torque",
     "mixed_friction_share",
     "cone_wedges",
@@ -107,6 +108,33 @@ def regularized_coulomb_slope(friction_coefficient, slip_speed, regularization_s
     if regularization_speed <= 0.0:
         return 0.0
     return friction_coefficient / regularization_speed * math.exp(-abs(slip_speed) / regularization_speed)
+
+
+def regularized_stall_slip(torque_capacity, drag_torque, regularization_speed) -> float:
+    """Slip at which the regularized cone torque balances a drag torque (the slip a run cannot get below).
+
+    With :func:`regularized_coulomb` the cone transmits ``T_c (1 - exp(-s / v0))``
+    at a slip ``s``; a drag ``T_d`` that opposes the approach to zero slip is
+    balanced at ``s = -v0 ln(1 - T_d / T_c)``. Returns 0 for no drag or pure
+    Coulomb friction (``v0 = 0``, the full ``T_c`` down to zero slip) and
+    ``inf`` when the drag is not smaller than ``T_c``.
+
+    Parameters
+    ----------
+    torque_capacity : float
+        Dry cone torque ``T_c = mu R_c F / sin(alpha)`` at full slip [N m].
+    drag_torque : float
+        Drag on the synchronized side near zero slip [N m].
+    regularization_speed : float
+        ``v0`` [rad/s]; the result has its unit.
+    """
+    if drag_torque <= 0.0:
+        return 0.0
+    if drag_torque >= torque_capacity:
+        return math.inf
+    if regularization_speed <= 0.0:
+        return 0.0
+    return -regularization_speed * math.log1p(-drag_torque / torque_capacity)
 
 
 def dry_cone_torque(friction_coefficient, mean_radius, half_angle, axial_force):

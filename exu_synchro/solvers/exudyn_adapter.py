@@ -550,13 +550,8 @@ class ExudynSystem:
         return bool(converged)
 
     def _solve_steps(self, t: float) -> bool:
-        """Exudyn's ``SolveSteps``; its numerical failures become a :class:`SimulationError`.
-
-        A singular Jacobian (a stiffness or mass at the edge of its range) or a
-        force law evaluated outside its domain (``ValueError``,
-        ``ArithmeticError`` raised in a callback) is a failed run; any other
-        exception raised in a callback is a bug and propagates as it is.
-        """
+        """Exudyn's ``SolveSteps``: a singular Jacobian or a law's ``ValueError``/``ArithmeticError`` in a
+        callback is a failed run (:class:`SimulationError`); any other callback exception is a bug, re-raised."""
         try:
             return self._solver.SolveSteps(self.mbs, self._simulation)
         except exu.ExudynError as error:
@@ -564,11 +559,8 @@ class ExudynSystem:
             if cause is not None and not isinstance(cause, (ValueError, ArithmeticError)):
                 raise cause from error
             detail = str(cause) if cause is not None else str(error).strip().splitlines()[0]
-            raise SimulationError(
-                self.phase or "(start)",
-                t,
-                f"Exudyn stopped: {detail} (a stiffness, mass or step at the edge of its range?)",
-            ) from error
+            cause = f"Exudyn stopped: {detail} (a stiffness, mass or step at the edge of its range?)"
+            raise SimulationError(self.phase or "(start)", t, cause) from error
 
     def run(self, t: float, end_time: float, observer) -> bool:
         """Step at the standard size from ``t`` towards ``end_time`` inside Exudyn's own loop.

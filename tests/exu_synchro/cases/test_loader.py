@@ -27,16 +27,16 @@ BAD_CASES = {
         "wrong unit suffix: this field is half_angle_deg",
     ),
     "wrong_type": (edited("half_angle_deg = 7.0", 'half_angle_deg = "seven"'), "cone.half_angle_deg", "number"),
-    "negative_mass": (edited("mass_kg = 0.5 ", "mass_kg = -0.5 "), "ring.mass_kg", "greater than 0"),
+    "negative_mass": (edited("mass_kg = 0.5 ", "mass_kg = -0.5 "), "ring.mass_kg", "must be within [0.001, 10] kg"),
     "cone_angle_zero": (
         edited("half_angle_deg = 7.0", "half_angle_deg = 0.0"),
         "cone.half_angle_deg",
-        "between 0 and 45",
+        "must be within [2, 30] deg",
     ),
     "cone_angle_too_large": (
         edited("half_angle_deg = 7.0", "half_angle_deg = 50.0"),
         "cone.half_angle_deg",
-        "between 0 and 45",
+        "must be within [2, 30] deg",
     ),
     "cone_wedges": (edited("allow_wedging = true", "allow_wedging = false"), "cone.friction_coefficient", "wedges"),
     "force_never_synchronizes": (
@@ -158,4 +158,18 @@ def test_the_simple_synchronizer_refuses_a_wedging_cone(tmp_path, capsys):
     path.write_text(text.replace(old, "friction_coefficient = 0.2       # tan(7 deg) = 0.123"))
     assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
     error = capsys.readouterr().err
-    assert "synchronizer.simple.cone.friction_coefficient" in error and "wedges" in error
+    assert "error: " + f"{path}: synchronizer.cone.friction_coefficient: mu = 0.2 >= tan(alpha)" in error
+    assert "wedges" in error
+
+
+@pytest.mark.parametrize(
+    "name, path",
+    [("generic_synchronizer", "cone"), ("robotized_2to3_cycloidal", "synchronizer.cone")],
+)
+def test_the_wedging_warning_names_the_field_as_written(case_data, name, path):
+    data = case_data(name)
+    cone = data["cone"] if path == "cone" else data["synchronizer"]["cone"]
+    cone.update(friction_coefficient=0.2, allow_wedging=True)
+    with pytest.warns(ConeWedgingWarning) as caught:
+        parse_case(data)
+    assert [str(warning.message).split(":")[0] for warning in caught] == [f"{path}.friction_coefficient"]

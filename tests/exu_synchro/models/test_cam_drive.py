@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from exu_synchro import simulate
 from exu_synchro.cases import parse_case
 from exu_synchro.cli import main
 from exu_synchro.comparison import demo_case_files
@@ -115,9 +116,12 @@ def test_stiff_motor_reproduces_the_constant_speed_cam(case_data, run_case):
     speed, so times may differ by about that (tolerance 1e-4; measured 4e-6), the peak pin force
     and the wear a little more through the unresolved pin vibration (1e-3; measured 2e-5, 1.3e-4).
     """
-    stiff = case_data(MOTOR)
-    stiff["cam"]["motor"].update(stall_torque_Nm=1e5, no_load_speed_rpm=140.0, initial_speed_rpm=140.0)
-    motor = run_case(stiff)
+    shipped = parse_case(case_data(MOTOR))
+    # 1e5 N m is beyond the schema's range for a shift motor (2000 N m): forced past validation for the limit
+    stiff_motor = shipped.cam.motor.model_copy(
+        update=dict(stall_torque_Nm=1e5, no_load_speed_rpm=140.0, initial_speed_rpm=140.0)
+    )
+    motor = simulate(shipped.model_copy(update={"cam": shipped.cam.model_copy(update={"motor": stiff_motor})}))
     constant = run_case(case_data("robotized_2to3_cycloidal"))
     assert [p.name for p in motor.phases] == [p.name for p in constant.phases]
     assert len(motor.metrics["impacts"]) == len(constant.metrics["impacts"])
@@ -165,16 +169,16 @@ def test_weak_motor_stalls_with_exit_1(tmp_path, capsys):
 
 
 BAD_MOTOR_INPUT = {
-    "negative_inertia": (("inertia_kgm2 = 0.021", "inertia_kgm2 = -0.021"), "cam.motor.inertia_kgm2", "greater than 0"),
+    "negative_inertia": (("inertia_kgm2 = 0.021", "inertia_kgm2 = -0.021"), "cam.motor.inertia_kgm2", "must be within"),
     "zero_no_load_speed": (
         ("no_load_speed_rpm = 180.0", "no_load_speed_rpm = 0.0"),
         "cam.motor.no_load_speed_rpm",
-        "greater than 0",
+        "must be within",
     ),
     "negative_initial_speed": (
         ("initial_speed_rpm = 0.0 ", "initial_speed_rpm = -10.0 "),
         "cam.motor.initial_speed_rpm",
-        "greater than or equal to 0",
+        "must be within",
     ),
     "motor_without_motor_drive": (('drive = "motor"', 'drive = "constant_speed"'), "cam", 'needs drive = "motor"'),
     "speed_given_with_motor": (

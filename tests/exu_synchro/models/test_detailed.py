@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from exu_synchro import simulate
 from exu_synchro.cases import parse_case
 from exu_synchro.cli import main
 from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts
@@ -133,10 +134,16 @@ def test_without_oil_and_splash_it_reduces_to_the_simple_lock_up(case_data, run_
         sync[part]["splash_coefficient_Nms"] = 0.0
     for part in ("sleeve", "ring"):
         sync[part]["sliding_friction_N"] = 0.0
-    sync["oil"]["density_kg_m3"] = 1e-9  # the film forces scale with the dynamic viscosity
-    sync["ring"]["mass_kg"], sync["ring"]["inertia_kgm2"] = 1e-6, 1e-9
     sync["detent"]["spring_force_N"] = 1e-3
-    reduced = run_case(case)
+    shipped = parse_case(case)
+    # a film-less oil and a massless ring are outside the schema's ranges: forced past validation for the limit
+    limit = shipped.synchronizer.model_copy(
+        update={
+            "oil": shipped.synchronizer.oil.model_copy(update={"density_kg_m3": 1e-9}),  # film forces ~ viscosity
+            "ring": shipped.synchronizer.ring.model_copy(update={"mass_kg": 1e-6, "inertia_kgm2": 1e-9}),
+        }
+    )
+    reduced = simulate(shipped.model_copy(update={"synchronizer": limit}))
     simple = run_case(case_data(SIMPLE))
     assert reduced.phase_durations()["I"] == pytest.approx(simple.phase_durations()["I"], rel=1e-3)
     assert reduced.metrics["synchronization_time"] == pytest.approx(simple.metrics["synchronization_time"], rel=1e-2)

@@ -178,6 +178,23 @@ def test_regularized_coulomb_slope_against_a_central_difference():
     assert friction.regularized_coulomb_slope(MU, 0.3, 0.0) == 0.0
 
 
+def test_regularized_stall_slip_against_the_closed_form():
+    # T_c (1 - exp(-s/v0)) = T_d: with T_d / T_c = 1 - 1/e the slip is v0 exactly; with T_d / T_c = 1/2
+    # it is v0 ln 2 = 0.5 * 0.6931471805599453 = 0.34657359027997264
+    assert friction.regularized_stall_slip(10.0, 10.0 * (1.0 - math.exp(-1.0)), V0) == pytest.approx(V0, rel=ROUND_OFF)
+    assert friction.regularized_stall_slip(10.0, 5.0, V0) == pytest.approx(0.34657359027997264, rel=ROUND_OFF)
+    # the regularized law at that slip gives back the drag
+    slip = friction.regularized_stall_slip(40.0, 0.7, V0)
+    assert 40.0 * friction.regularized_coulomb(1.0, slip, V0) == pytest.approx(0.7, rel=ROUND_OFF)
+
+
+def test_regularized_stall_slip_limits():
+    assert friction.regularized_stall_slip(10.0, 0.0, V0) == 0.0  # no drag: the slip goes to zero
+    assert friction.regularized_stall_slip(10.0, 3.0, 0.0) == 0.0  # pure Coulomb holds T_c down to zero slip
+    assert friction.regularized_stall_slip(10.0, 10.0, V0) == math.inf  # the drag eats the whole cone torque
+    assert friction.regularized_stall_slip(10.0, 12.0, 0.0) == math.inf
+
+
 # --------------------------------------------------------------------------- dry cone and levers
 def test_dry_cone_torque_by_hand():
     # T_c = mu R_c F / sin(alpha) = 0.1 * 0.1 * 300 / 0.5 = 6 N m  (alpha = 30 deg)
