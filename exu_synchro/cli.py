@@ -1,18 +1,25 @@
 """Command line: ``exu-synchro run|compare|demo`` (thin; the Python façade does the work).
 
-Exit status: 0 success, 2 bad input (file, field, reason on stderr), 1 failed
-simulation (phase, time, cause on stderr). Never a bare traceback.
+Exit status: 0 success, 2 bad input (file, field, reason on stderr; an unusable
+``--out`` or one locked by another comparison, found before anything runs), 1
+failed simulation (phase, time, cause on stderr) or an internal error (its type
+and innermost frame on one line), 130 / 143 interrupted by SIGINT / SIGTERM (the
+workers are stopped first). Never a bare traceback.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
 import warnings
 from pathlib import Path
 
 from .cases import CaseError, load_case
 from .comparison import DEFAULT_DUTY_CYCLE, compare_cases, demo_case_files
+from .comparison.runner import internal_error
+from .report.files import OutputError, check_output_folder, safe_folder_name
 from .report.text import verdict_table
 from .simulation import simulate
 from .solvers import SimulationError
@@ -21,6 +28,15 @@ from .units import RPM_PER_RAD_S
 __all__ = ["main"]
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_SIGINT, EXIT_SIGTERM = 128 + signal.SIGINT, 128 + signal.SIGTERM
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised where the program is, so that every ``finally`` (stopping the workers) runs."""
+
+
+def _terminate(signum, frame):
+    raise _Terminated
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -104,8 +120,10 @@ def _run(arguments) -> int:
                 )
             ],
         )
+    # a case name is a label, never a path: the default folder is made from it
+    out = Path(arguments.out) if arguments.out else Path("out") / safe_folder_name(case.name)
+    check_output_folder(out)
     result = simulate(case, arguments.integrator)
-    out = Path(arguments.out) if arguments.out else Path("out") / case.name
     files = result.save(out)
     metrics = result.metrics
     print(f"{case.name} ({result.kind}, {result.integrator})")
@@ -159,6 +177,7 @@ def _comparison(cases, arguments, duty_cycle) -> int:
         ["exu-synchro", arguments.command, *map(str, cases), "--out", str(arguments.out)]
         + (["--duty-cycle", str(duty_cycle)] if duty_cycle else [])
     )
+    check_output_folder(arguments.out)
     try:
         comparison = compare_cases(
             cases,
@@ -172,6 +191,14 @@ def _comparison(cases, arguments, duty_cycle) -> int:
     except OSError as error:
         print(f"error: cannot write the comparison into {arguments.out}: {error}", file=sys.stderr)
         return EXIT_FAILED
+    shifts = [shift for group in comparison.duty_runs.values() for shift in group]
+    reused = [run for run in comparison.runs + shifts if run.reused]
+    if reused:
+        print(
+            f"note: {len(reused)} run(s) finished earlier with the same case data, integrator and program were "
+            f"reused from {Path(arguments.out) / 'cases'} (delete a case folder to simulate it again)",
+            file=sys.stderr,
+        )
     for run in comparison.bad_input + comparison.failed:
         for line in run.message.splitlines():
             print(f"error: {line}", file=sys.stderr)
@@ -194,7 +221,7 @@ def _comparison(cases, arguments, duty_cycle) -> int:
 def main(argv=None) -> int:
     """Entry point of the ``exu-synchro`` console script."""
     arguments = _parser().parse_args(argv)
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), _sigterm_raises():
         warnings.simplefilter("always")
         warnings.showwarning = _print_warning
         try:
@@ -203,9 +230,45 @@ def main(argv=None) -> int:
             for line in str(error).splitlines():
                 print(f"error: {line}", file=sys.stderr)
             return EXIT_BAD_INPUT
+        except OutputError as error:
+            default = "" if arguments.out else " (the default)"
+            print(f"error: --out {error.path}{default}: {error.reason}", file=sys.stderr)
+            return EXIT_BAD_INPUT
         except SimulationError as error:
             print(f"error: {error}", file=sys.stderr)
             return EXIT_FAILED
+        except OSError as error:
+            print(f"error: cannot write the outputs: {error}", file=sys.stderr)
+            return EXIT_FAILED
+        except KeyboardInterrupt:
+            print(f"error: interrupted (SIGINT){_resume_hint(arguments)}", file=sys.stderr)
+            return EXIT_SIGINT
+        except _Terminated:
+            print(f"error: terminated (SIGTERM){_resume_hint(arguments)}", file=sys.stderr)
+            return EXIT_SIGTERM
+        except Exception as error:  # a bug: one line with where it happened, not a traceback
+            print(f"error: {internal_error(error)}", file=sys.stderr)
+            return EXIT_FAILED
+
+
+def _resume_hint(arguments) -> str:
+    if arguments.command == "run":
+        return ""
+    return f"; the finished cases are kept in {Path(arguments.out) / 'cases'}: run the same command to resume"
+
+
+@contextlib.contextmanager
+def _sigterm_raises():
+    """SIGTERM raises :class:`_Terminated` while the command runs (from the main thread only)."""
+    try:
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:  # not the main thread: leave the handler alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _print_warning(message, category, filename, lineno, file=None, line=None):

@@ -174,7 +174,7 @@ RingMassKg = bounded(1e-3, 10.0, "kg", "synchronizer rings weigh 20 g (cars) to 
 #: mass of a sleeve (+ fork) [kg]
 SleeveMassKg = bounded(0.05, 50.0, "kg", "sleeve + fork: 0.3-2 kg in cars, up to about 20 kg in heavy trucks")
 #: polar inertia of a ring, a sleeve, a gear or a motor [kg m^2]
-InertiaKgm2 = bounded(1e-7, 10.0, "kg m^2", "rings to reflected gearbox inertias of trucks: 1e-6 to 1 kg m^2")
+InertiaKgm2 = bounded(1e-7, 10.0, "kg m^2", "rings, sleeves, gears, shift motors of cars to trucks: 1e-6 to 1 kg m^2")
 #: splash (churning) drag coefficient [N m s/rad]
 SplashNms = bounded(0.0, 0.1, "N m s/rad", "churning drag is a few N m at most at shaft speeds (0.1 gives 30 N m)")
 #: axial Coulomb sliding friction force [N]

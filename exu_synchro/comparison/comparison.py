@@ -25,19 +25,22 @@ Failures
 
 from __future__ import annotations
 
+import contextlib
 import time
 import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime
 from pathlib import Path
 
 from ..cases import CaseError, DutyCycle, case_source, load_duty_cycle, parse_case, read_case_data, shift_case_data
-from ..report.outputs import write_outputs
+from ..report.files import distinct_folder_names, safe_folder_name
+from ..report.outputs import comparison_folder, write_outputs
 from ..results import plain
 from ..results.wear import GROOVE_BIN_DEG, TrackWear, accumulate_duty_cycle
 from .metrics import case_metrics, seed_003_check
 from .runner import RunOutcome, RunTask, run_with_followers
+from .store import RunStore, fingerprint
 from .verdicts import DUTY_CYCLE_METRICS, TIE_TOLERANCE, VERDICT_METRICS, metric_differences, verdicts
 
 __all__ = ["Comparison", "compare_cases", "demo_case_files", "SHIPPED_CASES", "DEFAULT_DUTY_CYCLE"]
@@ -45,6 +48,8 @@ __all__ = ["Comparison", "compare_cases", "demo_case_files", "SHIPPED_CASES", "D
 #: where the shipped cases live (an editable install keeps them beside the package)
 SHIPPED_CASES = Path(__file__).resolve().parents[2] / "cases"
 DEFAULT_DUTY_CYCLE = SHIPPED_CASES / "duty_cycle.toml"
+#: the run folders inside a comparison's output folder: cases/<case>/, cases/<case>/duty_cycle/<shift>/
+CASES_FOLDER, DUTY_CYCLE_FOLDER = "cases", "duty_cycle"
 
 
 @dataclass
@@ -92,9 +97,9 @@ class Comparison:
         return 1 if self.failed else 0
 
 
-def _prepare(paths: Sequence, integrator: str) -> tuple[list[RunOutcome], list[RunTask], dict[str, dict]]:
+def _prepare(paths: Sequence, integrator: str) -> tuple[list[RunOutcome], list[RunTask]]:
     """Validate the case files here (bad input never reaches a worker); tasks for the good ones."""
-    outcomes, tasks, data = [], [], {}
+    outcomes, tasks = [], []
     names: dict[str, str] = {}
     for path in paths:
         source = str(path)
@@ -111,10 +116,50 @@ def _prepare(paths: Sequence, integrator: str) -> tuple[list[RunOutcome], list[R
             outcomes.append(RunOutcome(Path(path).stem, source, "bad input", str(error)))
             continue
         names[case.name] = source
-        data[case.name] = case_data
         outcomes.append(RunOutcome(case.name, source, "pending"))
-        tasks.append(RunTask(case.name, source, None, integrator))
-    return outcomes, tasks, data
+        tasks.append(RunTask(case.name, source, case_data, integrator))
+    return outcomes, tasks
+
+
+def _followers(tasks: Sequence[RunTask], schedule: DutyCycle | None) -> dict[int, list[RunTask]]:
+    """The duty-cycle shifts of every gearshift task (task index -> its shifts in schedule order)."""
+    if schedule is None:
+        return {}
+    return {
+        index: [
+            RunTask(
+                f"{task.label} {entry.label}",
+                f"{task.source} [duty cycle {entry.label} at {entry.vehicle_speed_kmh:g} km/h]",
+                shift_case_data(task.data, entry),
+                task.integrator,
+            )
+            for entry in schedule.shift
+        ]
+        for index, task in enumerate(tasks)
+        if task.data.get("kind") == "gearshift"
+    }
+
+
+def _kept(task: RunTask, folder: Path) -> RunTask:
+    return replace(task, store=RunStore(folder, fingerprint(task.data, task.integrator)))
+
+
+def _with_stores(out: Path, tasks, followers, schedule):
+    """The tasks with their run folders: ``cases/<case>/``, a duty-cycle shift ``cases/<case>/duty_cycle/<shift>/``."""
+    folders = distinct_folder_names(task.label for task in tasks)
+    shift_folders = (
+        [safe_folder_name(f"{e.from_gear}to{e.to_gear}_{e.vehicle_speed_kmh:g}kmh") for e in schedule.shift]
+        if schedule is not None
+        else []
+    )
+    case_folders = [out / CASES_FOLDER / folders[task.label] for task in tasks]
+    kept_followers = {
+        index: [
+            _kept(shift, case_folders[index] / DUTY_CYCLE_FOLDER / name) for shift, name in zip(group, shift_folders)
+        ]
+        for index, group in followers.items()
+    }
+    return [_kept(task, folder) for task, folder in zip(tasks, case_folders)], kept_followers
 
 
 def compare_cases(
@@ -134,7 +179,11 @@ def compare_cases(
     paths : sequence of str or Path
         Case files; the first one that runs is the reference of the differences.
     out_dir : str or Path, optional
-        Where to write; nothing is written when None or when no case ran.
+        Where to write (nothing when None or when no case is valid). The folder
+        is locked for the time of the comparison; each run is written to
+        ``cases/<folder>/`` as it finishes and a run found there finished with
+        the same fingerprint is loaded, not simulated
+        (:mod:`~exu_synchro.comparison.store`); comparison.json comes last.
     duty_cycle : str, Path or DutyCycle, optional
         A shift schedule applied to every compared gearshift case.
     integrator : {"exudyn", "radau"}
@@ -152,51 +201,47 @@ def compare_cases(
     CaseError
         If the duty-cycle file is bad input (case files never raise: they are
         reported in the outcome).
+    OutputError
+        If ``out_dir`` cannot be used or another process holds its lock
+        (raised before any run).
 
     Notes
     -----
-    The workers are started with the ``spawn`` method (no fork of a process
-    that may hold threads), so a script calling this with ``jobs != 1`` must
-    guard its entry point with ``if __name__ == "__main__":`` like any
-    multiprocessing program; the command line does.
+    The workers are started by a forkserver (or ``spawn``; no fork of a
+    process that may hold threads), so a script calling this with
+    ``jobs != 1`` must guard its entry point with ``if __name__ ==
+    "__main__":`` like any multiprocessing program; the command line does.
     """
     started = time.perf_counter()
     schedule = duty_cycle if isinstance(duty_cycle, DutyCycle) or duty_cycle is None else load_duty_cycle(duty_cycle)
-    outcomes, tasks, data = _prepare(paths, integrator)
-    followers: dict[int, list[RunTask]] = {}
-    if schedule is not None:
-        for index, task in enumerate(tasks):
-            case_data = data[task.label]
-            if case_data.get("kind") != "gearshift":
-                continue
-            followers[index] = [
-                RunTask(
-                    f"{task.label} {entry.label}",
-                    f"{task.source} [duty cycle {entry.label} at {entry.vehicle_speed_kmh:g} km/h]",
-                    shift_case_data(case_data, entry),
-                    integrator,
+    outcomes, tasks = _prepare(paths, integrator)
+    followers = _followers(tasks, schedule)
+    with contextlib.ExitStack() as held:
+        out = None
+        if out_dir is not None and tasks:  # nothing can run: nothing to write (the errors say why)
+            out = held.enter_context(comparison_folder(out_dir))
+            tasks, followers = _with_stores(out, tasks, followers, schedule)
+        finished, shifts = run_with_followers(tasks, followers, jobs=jobs, progress=progress)
+        for outcome in finished + [run for group in shifts.values() if group for run in group]:
+            for message in outcome.warnings:
+                warnings.warn(f"{outcome.source}: {message}", stacklevel=2)
+        by_label = dict(zip((task.label for task in tasks), finished))
+        runs = [
+            by_label.get(outcome.label, outcome) if outcome.status == "pending" else outcome for outcome in outcomes
+        ]
+        # a case that failed itself is reported as such, not by its duty cycle (whose shifts never ran)
+        duty_runs = {tasks[index].label: group for index, group in shifts.items() if group is not None}
+        duty_tracks = {}
+        for name, group in duty_runs.items():
+            if all(run.ok for run in group):
+                duty_tracks[name] = accumulate_duty_cycle(
+                    [(entry.to_gear, entry.count, run.result.wear) for entry, run in zip(schedule.shift, group)]
                 )
-                for entry in schedule.shift
-            ]
-    finished, shifts = run_with_followers(tasks, followers, jobs=jobs, progress=progress)
-    for outcome in finished + [run for group in shifts.values() if group for run in group]:
-        for message in outcome.warnings:
-            warnings.warn(f"{outcome.source}: {message}", stacklevel=2)
-    by_label = dict(zip((task.label for task in tasks), finished))
-    runs = [by_label.get(outcome.label, outcome) if outcome.status == "pending" else outcome for outcome in outcomes]
-    # a case that failed itself is reported as such, not by its duty cycle (whose shifts never ran)
-    duty_runs = {tasks[index].label: group for index, group in shifts.items() if group is not None}
-    duty_tracks = {}
-    for name, group in duty_runs.items():
-        if all(run.ok for run in group):
-            duty_tracks[name] = accumulate_duty_cycle(
-                [(entry.to_gear, entry.count, run.result.wear) for entry, run in zip(schedule.shift, group)]
-            )
-    comparison = Comparison({}, runs, duty_runs, duty_tracks)
-    comparison.data = _comparison_data(comparison, schedule, integrator, command)
-    comparison.data["wall_time"] = time.perf_counter() - started
-    if out_dir is not None and comparison.good:  # nothing ran: nothing to write (the errors say why)
-        comparison.files = write_outputs(comparison, out_dir, schedule, report=report)
+        comparison = Comparison({}, runs, duty_runs, duty_tracks)
+        comparison.data = _comparison_data(comparison, schedule, integrator, command)
+        comparison.data["wall_time"] = time.perf_counter() - started
+        if out is not None and comparison.good:
+            comparison.files = write_outputs(comparison, out, schedule, report=report)
     return comparison
 
 

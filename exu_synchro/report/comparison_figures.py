@@ -12,6 +12,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..units import RPM_PER_RAD_S
+from .files import save_figure
+from .run_figures import plain_text
 
 __all__ = [
     "case_colours",
@@ -56,8 +58,13 @@ def _pyplot():
 
 def _finish(figure, path):
     if path is not None:
-        figure.savefig(path, dpi=DPI)
+        save_figure(figure, path, DPI)
     return figure
+
+
+def _plain(labels: dict[str, str]) -> dict[str, str]:
+    """The case labels as figure text (:func:`~exu_synchro.report.run_figures.plain_text`)."""
+    return {name: plain_text(label) for name, label in labels.items()}
 
 
 def case_colours(names: Sequence[str]) -> dict[str, str]:
@@ -86,6 +93,7 @@ def _series(result, name: str) -> np.ndarray:
 def phase_timeline(results, labels: dict[str, str], path=None):
     """Gantt chart of the phases of every case, dog-teeth strikes marked, durations written in the bars."""
     plt = _pyplot()
+    labels = _plain(labels)
     figure, axes = plt.subplots(figsize=(11, 0.75 * len(results) + 1.6), constrained_layout=True)
     cycle = plt.get_cmap("tab20").colors
     seen: dict[str, object] = {}
@@ -129,6 +137,7 @@ def time_history_overlays(results, labels: dict[str, str], colours: dict[str, st
     is marked by a dotted line in its colour.
     """
     plt = _pyplot()
+    labels = _plain(labels)
     kind = results[0].kind
     panels = OVERLAYS[kind]
     figure, axes = plt.subplots(len(panels), 1, figsize=(11, 3.0 * len(panels)), sharex=True, constrained_layout=True)
@@ -155,6 +164,7 @@ def time_history_overlays(results, labels: dict[str, str], colours: dict[str, st
 def pin_load_heat_map(results, labels: dict[str, str], path=None):
     """Node load over pin node x time, one panel per case on a shared colour scale, phases marked."""
     plt = _pyplot()
+    labels = _plain(labels)
     figure, axes = plt.subplots(
         len(results), 1, figsize=(11, 2.3 * len(results) + 0.8), sharex=True, squeeze=False, constrained_layout=True
     )
@@ -206,6 +216,7 @@ def pin_wear_vs_node(wears, labels: dict[str, str], path=None, angle_step_deg: f
     wear among all cases, so panels compare directly.
     """
     plt = _pyplot()
+    labels = _plain(labels)
     names = list(wears)
     columns = min(3, len(names))
     rows = int(np.ceil(len(names) / columns))
@@ -245,6 +256,7 @@ def pin_wear_vs_node(wears, labels: dict[str, str], path=None, angle_step_deg: f
 def groove_wear_vs_angle(wears, labels: dict[str, str], colours: dict[str, str], path=None):
     """Seed 003 Fig. 13: groove wear per degree vs groove angle, all cases on one scale."""
     plt = _pyplot()
+    labels = _plain(labels)
     figure, axes = plt.subplots(figsize=(11, 4.4), constrained_layout=True)
     reference = max(float(wear.groove_density.max()) for wear in wears.values()) or 1.0
     for name, wear in wears.items():
@@ -281,6 +293,7 @@ def metrics_relative_to_reference(
     red where it is worse.
     """
     plt = _pyplot()
+    labels = _plain(labels)
     rows = [row for row in verdict_rows if row["values"].get(reference) not in (None, 0.0) and len(row["values"]) > 1]
     others = [name for name in labels if name != reference]
     figure, axes = plt.subplots(
@@ -327,6 +340,7 @@ def metrics_relative_to_reference(
 def duty_cycle_wear(tracks_by_case, labels: dict[str, str], colours: dict[str, str], basis: str, path=None):
     """Wear accumulated over the duty cycle per engaged gear: pin along its length, groove along the rise."""
     plt = _pyplot()
+    labels, basis = _plain(labels), plain_text(basis)
     gears = sorted({gear for tracks in tracks_by_case.values() for gear in tracks})
     figure, axes = plt.subplots(
         len(gears), 2, figsize=(11, 2.4 * len(gears) + 0.8), squeeze=False, constrained_layout=True
@@ -363,6 +377,7 @@ def duty_cycle_shares(
 ):
     """Grouped bars: how much each scheduled shift contributes to the duty-cycle wear of every case."""
     plt = _pyplot()
+    labels, basis = _plain(labels), plain_text(basis)
     names = [name for name, data in duty_cases.items() if data["status"] == "ok"]
     shifts = [entry["shift"] for entry in duty_cases[names[0]]["per_shift"]]
     figure, axes = plt.subplots(figsize=(11, 4.2), constrained_layout=True)

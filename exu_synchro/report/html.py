@@ -18,6 +18,7 @@ from pathlib import Path
 
 from ..cases.provenance import ParameterLine, read_provenance
 from . import comparison_figures as figures
+from .files import atomic_write
 from .html_blocks import STYLE, ReportFigure, figure_html, mark, num, signed, table
 from .text import format_value, short_labels, verdict_sentence
 
@@ -51,7 +52,8 @@ def write_report(comparison, out_dir, schedule=None) -> dict[str, Path]:
     drawn = _draw_figures(comparison, results, labels, colours, out)
     page = _page(comparison, results, labels, drawn, schedule)
     path = out / "report.html"
-    path.write_text(page, encoding="utf-8")
+    with atomic_write(path, "w", encoding="utf-8") as handle:
+        handle.write(page)
     files = {"report": path}
     files.update({figure.key: figure.path for figure in drawn})
     return files

@@ -1,26 +1,55 @@
-"""What a comparison writes: comparison.json, every case's summary.json and timeseries.csv, the report."""
+"""What a comparison writes: the report and its figures, then comparison.json, into a locked output folder.
+
+The case folders (``cases/<folder>/summary.json``, ``timeseries.csv``) are
+written by the runs as they finish (:mod:`exu_synchro.comparison.store`);
+comparison.json comes last, so its presence means that everything it lists is
+complete.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import json
 from pathlib import Path
 
+from .files import atomic_write, locked_output_folder
 from .html import write_report
 
-__all__ = ["write_outputs"]
+__all__ = ["write_outputs", "comparison_folder", "COMPARISON_FILE", "REPORT_FILE"]
+
+COMPARISON_FILE = "comparison.json"
+REPORT_FILE = "report.html"
+
+
+@contextlib.contextmanager
+def comparison_folder(out_dir):
+    """Create and lock the output folder of a comparison for the time of a ``with`` block.
+
+    The previous comparison.json and report.html are removed first: they
+    described an earlier comparison, and a run killed before the end must not
+    leave one that looks complete.
+
+    Raises
+    ------
+    OutputError
+        When the folder cannot be used or another process holds its lock.
+    """
+    with locked_output_folder(out_dir) as out:
+        for name in (COMPARISON_FILE, REPORT_FILE):
+            (out / name).unlink(missing_ok=True)
+        yield out
 
 
 def write_outputs(comparison, out_dir, schedule=None, report: bool = True) -> dict[str, Path]:
-    """Write comparison.json, each case's summary.json and timeseries.csv, and (optionally) the report."""
+    """Write the report (optionally) and then comparison.json; list them with every case's files."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    files = {"comparison": out / "comparison.json"}
-    files["comparison"].write_text(json.dumps(comparison.data, indent=2) + "\n")
+    files = {}
     for run in comparison.good:
-        folder = out / "cases" / run.label
-        folder.mkdir(parents=True, exist_ok=True)
-        files[f"{run.label}/summary"] = run.result.save_summary(folder / "summary.json")
-        files[f"{run.label}/timeseries"] = run.result.to_csv(folder / "timeseries.csv")
+        files.update({f"{run.label}/{key}": path for key, path in run.files.items()})
     if report and comparison.good:
         files.update(write_report(comparison, out, schedule))
+    files["comparison"] = out / COMPARISON_FILE
+    with atomic_write(files["comparison"], "w") as handle:
+        handle.write(json.dumps(comparison.data, indent=2) + "\n")
     return files

@@ -7,8 +7,11 @@ from pathlib import Path
 import numpy as np
 
 from ..units import RPM_PER_RAD_S
+from .files import save_figure
 
-__all__ = ["plot_result", "plot_gearshift", "plot_synchronizer", "save_figures", "shade_phases"]
+__all__ = ["plot_result", "plot_gearshift", "plot_synchronizer", "save_figures", "shade_phases", "plain_text"]
+
+DPI = 110
 
 
 def _pyplot():
@@ -18,6 +21,17 @@ def _pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def plain_text(text) -> str:
+    """User text (a case name) for a figure: shown as written, never as mathtext or a hidden legend entry.
+
+    Every ``$`` is escaped (an even number of them would switch matplotlib to
+    math mode, where ``a$^$b`` fails to parse), and a leading ``_``, which
+    makes the legend skip an entry, is preceded by a space.
+    """
+    text = str(text).replace("$", r"\$")
+    return f" {text}" if text.startswith("_") else text
 
 
 def shade_phases(axes, phases, label: bool = False):
@@ -98,13 +112,13 @@ def plot_gearshift(result, path=None):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     figure.suptitle(
-        f"{result.name}: {m['shift']} shift, {m['profile']} groove, {result.integrator} integrator; "
+        f"{plain_text(result.name)}: {m['shift']} shift, {m['profile']} groove, {result.integrator} integrator; "
         f"synchronized at {m['synchronization_time'] * 1e3:.1f} ms, meshed at "
         f"{m['shift_time'] * 1e3:.1f} ms, {len(m['impacts'])} dog-teeth strikes",
         fontsize=10,
     )
     if path is not None:
-        figure.savefig(path, dpi=110)
+        save_figure(figure, path, DPI)
     return figure
 
 
@@ -158,14 +172,14 @@ def plot_synchronizer(result, path=None):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="best")
     figure.suptitle(
-        f"{result.name}: problem {result.metrics.get('control_problem', '')}, "
+        f"{plain_text(result.name)}: problem {result.metrics.get('control_problem', '')}, "
         f"{result.integrator} integrator, synchronized at "
         f"{result.metrics['synchronization_time'] * 1e3:.1f} ms, engaged at "
         f"{result.metrics['shift_time'] * 1e3:.1f} ms",
         fontsize=10,
     )
     if path is not None:
-        figure.savefig(path, dpi=110)
+        save_figure(figure, path, DPI)
     return figure
 
 

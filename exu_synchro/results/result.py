@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..report.files import atomic_write
 from ..report.run_figures import plot_result, save_figures
 
 __all__ = ["ShiftResult", "GearshiftResult", "PhaseInterval", "trapezoid_integral", "plain", "evaluate_outputs"]
@@ -114,10 +115,10 @@ class ShiftResult:
         return "\n".join(lines)
 
     def to_csv(self, path) -> Path:
-        """Write all series to CSV (first column time [s]; unit in each header)."""
+        """Write all series to CSV (first column time [s]; unit in each header), atomically."""
         path = Path(path)
         names = list(self.series)
-        with path.open("w", newline="") as handle:
+        with atomic_write(path, "w", newline="") as handle:
             writer = csv.writer(handle)
             writer.writerow(["t [s]"] + [f"{name} [{self.units.get(name, '-')}]" for name in names])
             for i, t in enumerate(self.time):
@@ -129,8 +130,10 @@ class ShiftResult:
         return path
 
     def save_summary(self, path) -> Path:
+        """Write :meth:`summary` as JSON, atomically."""
         path = Path(path)
-        path.write_text(json.dumps(self.summary(), indent=2) + "\n")
+        with atomic_write(path, "w") as handle:
+            handle.write(json.dumps(self.summary(), indent=2) + "\n")
         return path
 
     def plot(self, path: str | None = None):
@@ -138,11 +141,18 @@ class ShiftResult:
         return plot_result(self, path)
 
     def save(self, out_dir) -> dict[str, Path]:
-        """Write summary.json, timeseries.csv and the figures into ``out_dir``."""
+        """Write timeseries.csv, the figures and, last, summary.json into ``out_dir``.
+
+        Every file is written atomically and an earlier summary.json is removed
+        first, so a summary.json in the folder means the other files are
+        complete and of the same run.
+        """
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        files = {"summary": self.save_summary(out / "summary.json"), "timeseries": self.to_csv(out / "timeseries.csv")}
+        (out / "summary.json").unlink(missing_ok=True)
+        files = {"timeseries": self.to_csv(out / "timeseries.csv")}
         files.update(save_figures(self, out))
+        files["summary"] = self.save_summary(out / "summary.json")
         return files
 
 

@@ -231,14 +231,14 @@ def test_shipped_duty_cycle_validates():
 
 BAD_DUTY_CYCLES = {
     "same_gears": ("to_gear = 4\n", "to_gear = 3\n", "shift.0", "must differ"),
-    "zero_count": ("count = 3\n", "count = 0\n", "shift.0.count", "greater than 0"),
+    "zero_count": ("count = 3\n", "count = 0\n", "shift.0.count", "must be within [1, 1e+09]"),
     "unknown_key": ("count = 3\n", "count = 3\ncolour = 1\n", "shift.0.colour", "unknown key"),
-    "gear_out_of_range": ("from_gear = 4\n", "from_gear = 7\n", "shift.1.from_gear", "less than or equal to 6"),
+    "gear_out_of_range": ("from_gear = 4\n", "from_gear = 7\n", "shift.1.from_gear", "must be within [1, 6]"),
     "missing_basis": ('counts_basis = "per test"\n', "", "counts_basis", "missing"),
     "repeated_line": (
         "from_gear = 4\nto_gear = 3\nvehicle_speed_kmh = 40.0",
         "from_gear = 3\nto_gear = 4\nvehicle_speed_kmh = 45.0",
-        "(top level)",
+        "shift.1",
         "repeats shift 0",
     ),
 }
@@ -396,7 +396,7 @@ def compared(broken_among_good):
 def test_broken_cases_are_reported_and_the_others_compared(compared):
     assert compared["status"] == 2  # documented: bad input among the cases -> 2, even though others ran
     errors = [line for line in compared["stderr"].splitlines() if line.startswith("error:")]
-    assert any(f"{compared['bad_input']}: cam.lift_mm" in line and "greater than 0" in line for line in errors)
+    assert any(f"{compared['bad_input']}: cam.lift_mm" in line and "must be within" in line for line in errors)
     assert any(str(compared["failing"]) in line and "simulation failed in phase II" in line for line in errors)
     assert any(str(compared["duplicate"]) in line and "already used" in line for line in errors)
     assert any("3 of 5 case(s) did not run" in line for line in errors)
