@@ -16,6 +16,7 @@ import inspect
 import math
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from .cases import CaseError
 from .models import build_model
@@ -137,6 +138,13 @@ def simulate(case, integrator: str = "exudyn", **options):
     """
     if integrator not in INTEGRATORS:
         raise ValueError(f"unknown integrator {integrator!r}; choose one of {tuple(INTEGRATORS)}")
+    # one BLAS thread: a multithreaded BLAS sums in an order that depends on the thread count
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _simulate_until_balanced(case, integrator, options)
+
+
+def _simulate_until_balanced(case, integrator: str, options: dict):
+    """The runs of :func:`simulate`: refined until the energy balance closes (module docstring)."""
     tolerance = case.simulation.energy_balance_tolerance
     base_options = integrator_options(case, integrator, **options)
     for halvings in range(MAX_STEP_HALVINGS + 1):

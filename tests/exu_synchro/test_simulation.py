@@ -5,6 +5,7 @@ import warnings
 
 import numpy as np
 import pytest
+from threadpoolctl import threadpool_limits
 
 from exu_synchro import simulate
 from exu_synchro import simulation as simulation_module
@@ -107,3 +108,17 @@ def test_a_force_law_giving_nan_is_a_failed_run_not_a_traceback(case_data, integ
     with pytest.raises(SimulationError, match="not finite there") as failure:
         simulate(_case(case_data("generic_synchronizer")), integrator)
     assert failure.value.time == pytest.approx(0.02, abs=2e-3)
+
+
+def test_results_do_not_depend_on_the_callers_blas_threads(case_data):
+    """RADAU5's Newton solves go through BLAS; simulate pins one thread, so the caller's setting is irrelevant."""
+    case = _case(case_data("generic_synchronizer"))
+    runs = []
+    for threads in (1, 2):
+        with threadpool_limits(limits=threads, user_api="blas"):
+            runs.append(simulate(case, "radau"))
+    np.testing.assert_array_equal(runs[0].time, runs[1].time)
+    np.testing.assert_array_equal(runs[0]["omega_g"], runs[1]["omega_g"])
+    assert {k: v for k, v in runs[0].summary().items() if k != "wall_time"} == {
+        k: v for k, v in runs[1].summary().items() if k != "wall_time"
+    }
