@@ -49,7 +49,10 @@ def integrator_options(case, integrator: str, **options) -> dict:
     if integrator == "radau" and case.kind == "gearshift":
         # pin deflections ~1e-6 m: positions to 1e-9 m; the unresolved pin modes' velocity
         # noise need not be tracked (measured: 1909 instead of 26714 steps in phase I)
-        options = {"rtol": 1e-5, "atol": 1e-9, "velocity_atol": 1e-6, **options}
+        # a compliant tooth contact lasts ~0.5 ms, five samples of the output grid: its power is
+        # integrated over every accepted step instead (measured: 3.2e-3 of the throughput missed otherwise)
+        record_steps = case.dog_teeth.contact == "kelvin_voigt"
+        options = {"rtol": 1e-5, "atol": 1e-9, "velocity_atol": 1e-6, "record_steps": record_steps, **options}
     return options
 
 

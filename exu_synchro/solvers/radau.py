@@ -102,6 +102,33 @@ class _ReducedPhase:
         return np.block([[np.zeros((self.free, self.free)), np.eye(self.free)], [stiffness, damping]])
 
 
+def _past_the_crossing(event_function, dense_output, t_root: float, y_root: np.ndarray):
+    """The earliest time at or after the located root where the event function is positive, and the state there.
+
+    scipy's root of the event function lies within a few ulps of the crossing,
+    on either side of it. A phase re-entered by its own event without a
+    velocity jump (a compliant dog-tooth contact onset re-enters ``III``)
+    watches the same function; resumed a hair before the crossing, it would
+    see the rise again at once (the strike counted again, up to a false tooth
+    clash) and its first step would straddle the contact's force jump
+    (``c p_n'``), which no step size resolves (the step collapses). It resumes
+    where the event has happened, as Exudyn's location takes the right end of
+    its bracket. (An impact with a velocity jump turns the function away, and
+    other switches enter other phases: those keep the located root.) The
+    search doubles an offset from one ulp up to the end of the integration
+    step that crossed (``dense_output`` ends at the root; the polynomial of
+    that step holds to the step's end).
+    """
+    step_polynomial = dense_output.interpolants[-1]
+    t_now, y_now = t_root, y_root
+    offset = np.spacing(t_root)
+    while event_function(t_now, y_now) <= 0.0 and t_now < step_polynomial.t:
+        t_now = min(t_root + offset, step_polynomial.t)
+        y_now = step_polynomial(t_now)
+        offset *= 2.0
+    return t_now, y_now
+
+
 def integrate_radau(
     model: PhaseModel,
     rtol: float = 1e-8,
@@ -109,12 +136,18 @@ def integrate_radau(
     velocity_atol: float = None,
     max_step: float = 1e-3,
     output_interval: float = 1e-4,
+    record_steps: bool = False,
 ) -> RawHistory:
     """Integrate phase by phase with scipy's Radau on the constraint-reduced ODE.
 
     ``atol`` applies to the reduced positions, ``velocity_atol`` (default
     ``atol``) to the reduced velocities: stiff FE parts carry velocity noise
     of their unresolved modes that need not be tracked to position accuracy.
+    The history holds a sample every ``output_interval`` and at every phase
+    switch; ``record_steps`` adds every accepted step, for laws that act
+    within a few output intervals (a compliant dog-tooth contact lasts about
+    0.5 ms: five samples of its power on the grid leave a trapezoidal error of
+    a few 1e-3 of the energy throughput, the step-resolved integral 1e-4).
     """
     start = time.perf_counter()
     recorder = Recorder(model, "radau")
@@ -181,7 +214,11 @@ def integrate_radau(
                 likely = "" if finite else " (the forces are not finite there: a law evaluated outside its domain)"
                 raise SimulationError(phase, t_failed, f"RADAU5 failed: {solution.message}{likely}")
             t_end = float(solution.t[-1])
-            for t_sample in np.arange(t + output_interval, t_end, output_interval):
+            sample_times = np.arange(t + output_interval, t_end, output_interval)
+            if record_steps:
+                # the steps between the phase's start and its end (both recorded on their own)
+                sample_times = np.union1d(sample_times, solution.t[1:-1])
+            for t_sample in sample_times:
                 sample, _ = reduced.state(t_sample, solution.sol(t_sample))
                 check_finite(sample)
                 recorder.add(sample)
@@ -194,16 +231,24 @@ def integrate_radau(
                     f"{model.end_time * 1e3:.0f} ms (force too small to synchronize, "
                     f"or a blocked mechanism?)",
                 )
-            state, _ = reduced.state(t_end, solution.y_events[fired[0]][0])
+            y_root = solution.y_events[fired[0]][0]
+            state, _ = reduced.state(t_end, y_root)
             recorder.add(state)
             event = events[fired[0]]
+            crossing = (event_functions[fired[0]], solution.sol, t_end, y_root)
             t, q, v = t_end, state.q, state.v
         else:
+            crossing = None
             switches_here = count_switch(switches_here, phase, t)
         recorder.end_phase(t, event.name)
         phase, jump = fire(event, phase, t, state, recorder)
         if jump is not None:
             v = jump
+        if crossing is not None and phase == state.phase and np.array_equal(v, state.v):
+            # re-entered by its own event without a velocity jump: resume where the event has happened
+            t, y_resumed = _past_the_crossing(*crossing)
+            resumed, _ = reduced.state(t, y_resumed)
+            q, v = resumed.q, resumed.v
         if phase is not None:
             activations = {
                 name: value for name, value in activations.items() if name in model.phases[phase].constraints

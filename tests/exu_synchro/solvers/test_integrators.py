@@ -7,11 +7,18 @@ F / (m_x + m_y) and the tie carries lambda = -F m_y / (m_x + m_y) along its row
 [1, -1].
 """
 
+import tomllib
+from pathlib import Path
+
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
+from exu_synchro import simulate
+from exu_synchro.cases import parse_case
 from exu_synchro.models.phases import Constraint, Event, Phase, PhaseModel
 from exu_synchro.solvers import SimulationError, integrate
+from exu_synchro.solvers.radau import _past_the_crossing
 from exu_synchro.solvers.switching import project_velocities
 
 FORCE, MASS_X, MASS_Y, DISTANCE = 10.0, 2.0, 1.0, 0.01
@@ -162,3 +169,67 @@ def test_a_phase_without_forces_calls_no_python():
     assert silent.positions[-1] == pytest.approx(called.positions[-1], rel=1e-12)
     coasting = np.sum(called.phase_index == 1)
     assert called.stats.force_calls - silent.stats.force_calls >= coasting
+
+
+def test_radau_resumes_a_re_entered_phase_past_the_crossing():
+    """A root found a hair before the crossing is moved to where the event function is positive."""
+
+    def rising(t, y):
+        return y[0] - 1e-3
+
+    rising.terminal, rising.direction = True, 1.0
+    solution = solve_ivp(
+        lambda t, y: [1.0 + 0.0 * t], (0.0, 1.0), [0.0], method="Radau", events=rising, dense_output=True
+    )
+    root = float(solution.t_events[0][0])
+    early = root - 8 * np.spacing(root)  # on the side scipy's root may land on
+    t_resumed, y_resumed = _past_the_crossing(rising, solution.sol, early, solution.sol(early))
+    assert rising(early, solution.sol(early)) < 0.0 < rising(t_resumed, y_resumed)
+    assert t_resumed - early < 64 * np.spacing(root)
+
+
+def _kelvin_voigt_runs(case_name):
+    path = Path(__file__).parents[3] / "cases" / f"{case_name}.toml"
+    data = tomllib.loads(path.read_text())
+    data["dog_teeth"]["contact"] = "kelvin_voigt"
+    case = parse_case(data)
+    return simulate(case, "exudyn").metrics, simulate(case, "radau").metrics
+
+
+def _assert_kelvin_voigt_agreement(exudyn, radau):
+    def phases(metrics):
+        return [(phase["name"], phase["ended_by"]) for phase in metrics["engine_phases"]]
+
+    assert phases(radau) == phases(exudyn)
+    assert len(radau["impacts"]) == len(exudyn["impacts"])
+    for name in ("shift_time", "synchronization_time"):
+        assert radau[name] == pytest.approx(exudyn[name], rel=5e-3)
+    assert radau["peak_pin_force"] == pytest.approx(exudyn["peak_pin_force"], rel=2e-2)
+    assert radau["energy_balance_error"] < 1e-3 and exudyn["energy_balance_error"] < 1e-3
+
+
+def test_kelvin_voigt_teeth_agree_on_both_integrators():
+    """Compliant dog teeth: RADAU5 (each contact onset resumed past its crossing) checks the fast path."""
+    _assert_kelvin_voigt_agreement(*_kelvin_voigt_runs("robotized_2to3_cycloidal"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "case_name",
+    [
+        "robotized_1to2_constant_speed",
+        "robotized_1to2_cycloidal",
+        "robotized_2to3_constant_speed",
+        "robotized_2to3_cycloidal_detailed",
+        "robotized_2to3_cycloidal_motor",
+        "robotized_2to3_harmonic",
+        "robotized_2to3_modified_trapezoid",
+        "robotized_2to3_polynomial_345",
+        "robotized_3to2_constant_speed",
+        "robotized_3to2_cycloidal",
+        "robotized_3to4_constant_speed",
+        "robotized_3to4_cycloidal",
+    ],
+)
+def test_kelvin_voigt_teeth_agree_on_every_shipped_shift(case_name):
+    _assert_kelvin_voigt_agreement(*_kelvin_voigt_runs(case_name))
