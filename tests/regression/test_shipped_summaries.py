@@ -1,18 +1,19 @@
 """Regression: summary.json of every shipped case with both integrators against the values of 2026-12-18.
 
-Taken after the package was reorganised by concept (issue 9), when every value
-was checked against the summaries recorded before the move: bitwise equal
-except where a formula was merged (the energy-balance error of the
-synchronizer cases, the wear uniformity index, the detailed synchronizer's
-forward-difference step); the exact groove-kinematics keys, added to summary.json the
-same day, were recorded from their formula. The cases run in one subprocess with a single
-BLAS thread, as they were recorded: a threaded OpenBLAS sums the RADAU5
-factorizations in another order, which moves its results by ~1e-6 (within
-its rtol of 1e-5; measured on the 1->2 constant-speed shift). Tolerance 1e-9
-relative: single-threaded runs are deterministic (two recordings agreed
-bitwise), another CPU may still round differently, and that grows through the
-event location to ~1e-12-1e-10; a changed model or law moves these values by
-far more. Slow (about 3 minutes on 2 cores): run with
+First taken after the package was reorganised by concept (issue 9), when every
+value was checked against the summaries recorded before the move. Re-taken the
+same day after the fixes of issue 10, with every change accounted for: the
+detailed 2->3 shift (the blocker chamfer now follows the index direction: one
+strike instead of three, 2.8 ms shorter); the stand-alone synchronizer on
+RADAU5 (it now hands the integrators its forward-difference Jacobian, which
+moves RADAU5's Newton path by 1e-9 to 1e-6 relative, inside its rtol; Exudyn
+bitwise equal); RADAU5's 3->2 cycloidal shift (7e-9 relative, the resumption
+past a located crossing); the new key step_halvings (0 everywhere). The cases
+run in one subprocess with a single BLAS thread (simulate also pins one).
+Tolerance 1e-9 relative: single-threaded runs are deterministic (two
+recordings agreed bitwise), another CPU may still round differently, and that
+grows through the event location to ~1e-12-1e-10; a changed model or law moves
+these values by far more. Slow (about 3 minutes on 2 cores): run with
 ``pytest -m slow tests/regression``.
 """
 
