@@ -7,8 +7,9 @@ detailed 2->3 shift (the blocker chamfer now follows the index direction: one
 strike instead of three, 2.8 ms shorter); the stand-alone synchronizer on
 RADAU5 (it now hands the integrators its forward-difference Jacobian, which
 moves RADAU5's Newton path by 1e-9 to 1e-6 relative, inside its rtol; Exudyn
-bitwise equal); RADAU5's 3->2 cycloidal shift (7e-9 relative, the resumption
-past a located crossing); the new key step_halvings (0 everywhere). The cases
+bitwise equal); RADAU5's 3->2 cycloidal shift (7e-9 relative: forward differences now step
+away from zero, and this downshift differentiates at negative values; checked
+by reverting that one line); the new key step_halvings (0 everywhere). The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
 recordings agreed bitwise), another CPU may still round differently, and that
