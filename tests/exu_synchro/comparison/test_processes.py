@@ -54,7 +54,15 @@ def _start(cases, out: Path, log: Path, marker: str) -> subprocess.Popen:
             stdout=handle,
             stderr=subprocess.STDOUT,
             cwd=ROOT,
+            # a shell starting the suite in the background (``&``) hands its children SIGINT ignored,
+            # and Python then installs no KeyboardInterrupt handler: give the compare the default, as
+            # a terminal would
+            preexec_fn=_default_interrupt,
         )
+
+
+def _default_interrupt():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def _marked(marker: str) -> dict[int, int]:
