@@ -2,6 +2,7 @@
 
 import math
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -122,3 +123,23 @@ def test_results_do_not_depend_on_the_callers_blas_threads(case_data):
     assert {k: v for k, v in runs[0].summary().items() if k != "wall_time"} == {
         k: v for k, v in runs[1].summary().items() if k != "wall_time"
     }
+
+
+GEARSHIFTS = sorted(path.stem for path in (Path(__file__).resolve().parents[2] / "cases").glob("robotized_*.toml"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", [("pin", "foundation", "hertz_line"), ("dog_teeth", "contact", "kelvin_voigt")])
+@pytest.mark.parametrize("name", GEARSHIFTS)
+def test_every_shipped_alternative_closes_the_balance(case_data, name, variant):
+    """The shipped alternatives (Hertz line flanks, Kelvin-Voigt teeth) on every shipped shift, Exudyn.
+
+    Measured 2026-12-18: all below 2e-4; the Hertz line law on the constant-speed grooves after one
+    halving (2.5e-3 to 8.7e-3 at 0.05 ms). About 2 minutes.
+    """
+    section, key, value = variant
+    data = case_data(name)
+    data[section][key] = value
+    result = simulate(_case(data))
+    assert result.metrics["energy_balance_error"] <= data["simulation"].get("energy_balance_tolerance", 1e-3)
+    assert result.metrics["step_halvings"] <= (1 if value == "hertz_line" and "constant_speed" in name else 0)
