@@ -5,6 +5,10 @@ Exit status: 0 success, 2 bad input (file, field, reason on stderr; an unusable
 failed simulation (phase, time, cause on stderr) or an internal error (its type
 and innermost frame on one line), 130 / 143 interrupted by SIGINT / SIGTERM (the
 workers are stopped first). Never a bare traceback.
+
+The engine (Exudyn, scipy, matplotlib, the comparison machinery) is imported
+only once the input has been read and checked, so that a bad case file is
+reported in a fraction of a second.
 """
 
 from __future__ import annotations
@@ -17,12 +21,8 @@ import warnings
 from pathlib import Path
 
 from .cases import CaseError, load_case
-from .comparison import DEFAULT_DUTY_CYCLE, compare_cases, demo_case_files
-from .comparison.runner import internal_error
 from .report.files import OutputError, check_output_folder, safe_folder_name
 from .report.text import verdict_table
-from .simulation import simulate
-from .solvers import SimulationError
 from .units import RPM_PER_RAD_S
 
 __all__ = ["main"]
@@ -50,6 +50,9 @@ def _parser() -> argparse.ArgumentParser:
         choices=("exudyn", "radau"),
         default="exudyn",
         help="exudyn: generalized-alpha with located events (fast); radau: RADAU5 reference",
+    )
+    run.add_argument(
+        "--no-figures", action="store_true", help="write no PNG figure (summary.json and timeseries.csv only)"
     )
     compare = commands.add_parser(
         "compare",
@@ -93,6 +96,12 @@ def _parser() -> argparse.ArgumentParser:
             "--jobs", type=_positive_int, default=None, help="worker processes, >= 1 (default: one per core)"
         )
         command.add_argument("--no-progress", action="store_true", help="no progress bar")
+        command.add_argument(
+            "--no-figures",
+            action="store_true",
+            help="draw no figure: no PNG file, and report.html has its tables and verdicts "
+            "but says that the figures were skipped (for batch runs)",
+        )
     return parser
 
 
@@ -123,8 +132,10 @@ def _run(arguments) -> int:
     # a case name is a label, never a path: the default folder is made from it
     out = Path(arguments.out) if arguments.out else Path("out") / safe_folder_name(case.name)
     check_output_folder(out)
+    from .simulation import simulate  # the engine, once the input is known to be good
+
     result = simulate(case, arguments.integrator)
-    files = result.save(out)
+    files = result.save(out, figures=not arguments.no_figures)
     metrics = result.metrics
     print(f"{case.name} ({result.kind}, {result.integrator})")
     print(result.phase_table())
@@ -158,6 +169,8 @@ def _compare(arguments) -> int:
 
 
 def _demo(arguments) -> int:
+    from .comparison import DEFAULT_DUTY_CYCLE, demo_case_files
+
     cases = demo_case_files()
     missing = [path for path in cases if not path.is_file()]
     if missing:
@@ -178,6 +191,8 @@ def _comparison(cases, arguments, duty_cycle) -> int:
         + (["--duty-cycle", str(duty_cycle)] if duty_cycle else [])
     )
     check_output_folder(arguments.out)
+    from .comparison import compare_cases  # the engine, once the output folder is known to be usable
+
     try:
         comparison = compare_cases(
             cases,
@@ -186,6 +201,7 @@ def _comparison(cases, arguments, duty_cycle) -> int:
             integrator=arguments.integrator,
             jobs=arguments.jobs,
             progress=not arguments.no_progress,
+            figures=not arguments.no_figures,
             command=command,
         )
     except OSError as error:
@@ -234,7 +250,7 @@ def main(argv=None) -> int:
             default = "" if arguments.out else " (the default)"
             print(f"error: --out {error.path}{default}: {error.reason}", file=sys.stderr)
             return EXIT_BAD_INPUT
-        except SimulationError as error:
+        except _simulation_error() as error:
             print(f"error: {error}", file=sys.stderr)
             return EXIT_FAILED
         except OSError as error:
@@ -247,8 +263,20 @@ def main(argv=None) -> int:
             print(f"error: terminated (SIGTERM){_resume_hint(arguments)}", file=sys.stderr)
             return EXIT_SIGTERM
         except Exception as error:  # a bug: one line with where it happened, not a traceback
+            from .comparison.runner import internal_error
+
             print(f"error: {internal_error(error)}", file=sys.stderr)
             return EXIT_FAILED
+
+
+def _simulation_error():
+    """The class of a failed simulation, or ``()`` (which catches nothing) while the solvers are not imported.
+
+    A :class:`~exu_synchro.solvers.SimulationError` can only be raised once
+    the solvers have been imported; looking the class up in ``sys.modules``
+    keeps a run that stops at a bad input from importing them.
+    """
+    return getattr(sys.modules.get("exu_synchro.solvers"), "SimulationError", ())
 
 
 def _resume_hint(arguments) -> str:

@@ -17,8 +17,6 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from cam_fem import hertz
-
 from ..physics import dog_teeth, friction
 from ..physics.gearbox import Gearbox
 from .base import CaseModel
@@ -154,6 +152,9 @@ class Pin(CaseModel):
     @model_validator(mode="after")
     def _line_contact(self):
         # the secant foundation of seed eq. 2 is a Lundberg line contact: its Hertz width must fit the pin
+        # (cam_fem imported here: it brings scipy, which checking a case file needs nowhere else)
+        from cam_fem import hertz
+
         e_star = hertz.effective_modulus(self.young_modulus, self.poisson, self.young_modulus, self.poisson)
         try:
             hertz.line_contact(self.synchronization_load_N, self.engaged_length, self.radius, e_star)

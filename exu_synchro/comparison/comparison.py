@@ -170,6 +170,7 @@ def compare_cases(
     jobs: int | None = None,
     progress: bool = True,
     report: bool = True,
+    figures: bool = True,
     command: str = "",
 ) -> Comparison:
     """Run cases side by side and write comparison.json, report.html and the figures.
@@ -193,6 +194,9 @@ def compare_cases(
         Progress bar on stderr.
     report : bool
         Write report.html and the PNG figures (comparison.json is always written).
+    figures : bool
+        Draw the figures; without them report.html has its tables and says
+        that the figures were skipped.
     command : str
         The command line, recorded in the report.
 
@@ -241,7 +245,7 @@ def compare_cases(
         comparison.data = _comparison_data(comparison, schedule, integrator, command)
         comparison.data["wall_time"] = time.perf_counter() - started
         if out is not None and comparison.good:
-            comparison.files = write_outputs(comparison, out, schedule, report=report)
+            comparison.files = write_outputs(comparison, out, schedule, report=report, figures=figures)
     return comparison
 
 

@@ -2,7 +2,11 @@
 
 Every function takes results (or the comparison data), draws one figure,
 saves it as PNG when a path is given and returns the figure; the caller closes
-it. Cases keep one colour across all figures (:func:`case_colours`).
+it. Cases keep one colour across all figures (:func:`case_colours`). As for
+the run figures, time series are drawn decimated to their extrema per pixel
+column and grids of panels have fixed margins; the figures whose labels are
+case or metric names of any length (timeline, metrics, duty-cycle shares) keep
+matplotlib's constrained layout.
 """
 
 from __future__ import annotations
@@ -13,7 +17,7 @@ import numpy as np
 
 from ..units import RPM_PER_RAD_S
 from .files import save_figure
-from .run_figures import plain_text
+from .run_figures import DPI, decimate, fixed_margins, plain_text
 
 __all__ = [
     "case_colours",
@@ -28,7 +32,6 @@ __all__ = [
     "DPI",
 ]
 
-DPI = 110
 PHASE_COLOURS = {"I": "#9ecae1", "II": "#fdae6b", "III": "#a1d99b"}
 PHASE_MEANING = {"I": "free push", "II": "synchronization", "III": "meshing"}
 
@@ -140,12 +143,20 @@ def time_history_overlays(results, labels: dict[str, str], colours: dict[str, st
     labels = _plain(labels)
     kind = results[0].kind
     panels = OVERLAYS[kind]
-    figure, axes = plt.subplots(len(panels), 1, figsize=(11, 3.0 * len(panels)), sharex=True, constrained_layout=True)
+    height = 3.0 * len(panels)
+    figure, axes = plt.subplots(
+        len(panels), 1, figsize=(11, height), sharex=True, gridspec_kw=fixed_margins(11, height, top=0.4, hspace=0.1)
+    )
     for result in results:
         t_ms = result.time * 1e3
         sync_ms = result.metrics["synchronization_time"] * 1e3
         for ax, (name, _, scale) in zip(axes, panels):
-            ax.plot(t_ms, _series(result, name) * scale, color=colours[result.name], lw=1.2, label=labels[result.name])
+            ax.plot(
+                *decimate(t_ms, _series(result, name) * scale, 11 * DPI),
+                color=colours[result.name],
+                lw=1.2,
+                label=labels[result.name],
+            )
             ax.axvline(sync_ms, color=colours[result.name], ls=":", lw=0.9)
     for ax, (_, ylabel, _) in zip(axes, panels):
         ax.set_ylabel(ylabel)
@@ -165,8 +176,9 @@ def pin_load_heat_map(results, labels: dict[str, str], path=None):
     """Node load over pin node x time, one panel per case on a shared colour scale, phases marked."""
     plt = _pyplot()
     labels = _plain(labels)
+    height = 2.3 * len(results) + 0.8
     figure, axes = plt.subplots(
-        len(results), 1, figsize=(11, 2.3 * len(results) + 0.8), sharex=True, squeeze=False, constrained_layout=True
+        len(results), 1, figsize=(11, height), sharex=True, squeeze=False, gridspec_kw=fixed_margins(11, height)
     )
     peak = max(float(np.max(result.node_loads)) for result in results)
     image = None
@@ -220,8 +232,9 @@ def pin_wear_vs_node(wears, labels: dict[str, str], path=None, angle_step_deg: f
     names = list(wears)
     columns = min(3, len(names))
     rows = int(np.ceil(len(names) / columns))
+    width, height = 4.2 * columns, 3.4 * rows + 0.6
     figure, axes = plt.subplots(
-        rows, columns, figsize=(4.2 * columns, 3.4 * rows + 0.6), sharey=True, squeeze=False, constrained_layout=True
+        rows, columns, figsize=(width, height), sharey=True, squeeze=False, gridspec_kw=fixed_margins(width, height)
     )
     reference = max(float(wear.pin.max()) for wear in wears.values()) or 1.0
     colour_map = plt.get_cmap("viridis")
@@ -257,7 +270,7 @@ def groove_wear_vs_angle(wears, labels: dict[str, str], colours: dict[str, str],
     """Seed 003 Fig. 13: groove wear per degree vs groove angle, all cases on one scale."""
     plt = _pyplot()
     labels = _plain(labels)
-    figure, axes = plt.subplots(figsize=(11, 4.4), constrained_layout=True)
+    figure, axes = plt.subplots(figsize=(11, 4.4), gridspec_kw=fixed_margins(11, 4.4, top=0.45))
     reference = max(float(wear.groove_density.max()) for wear in wears.values()) or 1.0
     for name, wear in wears.items():
         density = 100.0 * wear.groove_density / reference
@@ -342,8 +355,9 @@ def duty_cycle_wear(tracks_by_case, labels: dict[str, str], colours: dict[str, s
     plt = _pyplot()
     labels, basis = _plain(labels), plain_text(basis)
     gears = sorted({gear for tracks in tracks_by_case.values() for gear in tracks})
+    height = 2.4 * len(gears) + 0.8
     figure, axes = plt.subplots(
-        len(gears), 2, figsize=(11, 2.4 * len(gears) + 0.8), squeeze=False, constrained_layout=True
+        len(gears), 2, figsize=(11, height), squeeze=False, gridspec_kw=fixed_margins(11, height, left=0.9, wspace=0.3)
     )
     for row, gear in enumerate(gears):
         pin_ax, groove_ax = axes[row]

@@ -6,7 +6,8 @@ for slides. Sections: summary (with seed 003's conclusion checked), the cases
 and their parameters with the provenance comments of the case files, the phase
 timeline, time-history overlays, the pin-load heat map, the wear maps (seed
 Figs. 13 and 14), the duty cycle when one was given, the verdict table, failed
-cases and the definitions.
+cases and the definitions. Without figures (``--no-figures``) the page keeps
+its tables and says at the top that the figures were skipped.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from importlib.metadata import version
 from pathlib import Path
 
 from ..cases.provenance import ParameterLine, read_provenance
-from . import comparison_figures as figures
+from . import comparison_figures as plots
 from .files import atomic_write
 from .html_blocks import STYLE, ReportFigure, figure_html, mark, num, signed, table
 from .text import format_value, short_labels, verdict_sentence
@@ -28,7 +29,7 @@ __all__ = ["write_report"]
 # -- the page ---------------------------------------------------------------------------------------
 
 
-def write_report(comparison, out_dir, schedule=None) -> dict[str, Path]:
+def write_report(comparison, out_dir, schedule=None, figures: bool = True) -> dict[str, Path]:
     """Draw the figures, write them as PNG into ``out_dir`` and write ``out_dir/report.html``.
 
     Parameters
@@ -37,6 +38,10 @@ def write_report(comparison, out_dir, schedule=None) -> dict[str, Path]:
     out_dir : str or Path
     schedule : exu_synchro.cases.DutyCycle, optional
         The duty cycle the comparison used (for its provenance).
+    figures : bool
+        Draw the figures; when false no PNG is written (those of an earlier
+        report in ``out_dir`` are removed: they would not match this page)
+        and the page says that the figures were skipped.
 
     Returns
     -------
@@ -48,9 +53,13 @@ def write_report(comparison, out_dir, schedule=None) -> dict[str, Path]:
     results = [run.result for run in comparison.good]
     names = [result.name for result in results]
     labels = short_labels(names)
-    colours = figures.case_colours(names)
-    drawn = _draw_figures(comparison, results, labels, colours, out)
-    page = _page(comparison, results, labels, drawn, schedule)
+    if figures:
+        drawn = _draw_figures(comparison, results, labels, plots.case_colours(names), out)
+    else:
+        drawn = []
+        for stale in out.glob("*.png"):
+            stale.unlink()
+    page = _page(comparison, results, labels, drawn, schedule, figures)
     path = out / "report.html"
     with atomic_write(path, "w", encoding="utf-8") as handle:
         handle.write(page)
@@ -66,7 +75,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
     def save(key: str, title: str, caption: str, draw, *args):
         path = out / f"{key}.png"
         figure = draw(*args, path=path)
-        figures.close(figure)
+        plots.close(figure)
         drawn.append(ReportFigure(key, path, title, caption))
 
     save(
@@ -74,7 +83,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
         "Phase timeline",
         "Phases of every case on one time axis; triangles mark the "
         "dog-teeth strikes, the number at the right is the shift time.",
-        figures.phase_timeline,
+        plots.phase_timeline,
         results,
         labels,
     )
@@ -89,7 +98,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             f"overlays_{kind}",
             f"Time histories ({kind})",
             f"Overlays of {what}; the dotted lines mark each case's end of synchronization.",
-            figures.time_history_overlays,
+            plots.time_history_overlays,
             group,
             labels,
             colours,
@@ -103,7 +112,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             "Node load (drive plus return flank) "
             "of every engaged pin node over time, one colour scale for all cases; dashed lines are phase "
             "changes.",
-            figures.pin_load_heat_map,
+            plots.pin_load_heat_map,
             gearshifts,
             labels,
         )
@@ -113,7 +122,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             "Cumulative Reye wear of each engaged "
             "node up to the cam angle given in the legend, in percent of the largest final node wear of all "
             "cases.",
-            figures.pin_wear_vs_node,
+            plots.pin_wear_vs_node,
             wears,
             labels,
         )
@@ -123,7 +132,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             "Groove wear per degree of "
             "groove angle over the part of the rise the pin swept, in percent of the largest peak of all "
             "cases.",
-            figures.groove_wear_vs_angle,
+            plots.groove_wear_vs_angle,
             wears,
             labels,
             colours,
@@ -134,7 +143,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             "Metrics relative to the reference",
             "Every verdict metric of the other cases "
             f"as a change from the reference case {labels[data['reference']]}; read the direction in the label.",
-            figures.metrics_relative_to_reference,
+            plots.metrics_relative_to_reference,
             data["verdict"],
             data["reference"],
             labels,
@@ -148,7 +157,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             "Duty-cycle wear per engaged gear",
             "Wear summed over the schedule (count x "
             "wear of one shift) on the pin face and groove rise that engage each gear.",
-            figures.duty_cycle_wear,
+            plots.duty_cycle_wear,
             comparison.duty_tracks,
             labels,
             colours,
@@ -158,7 +167,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             "duty_cycle_shares",
             "Contribution of each shift",
             "Count x wear of one shift for every line of the schedule.",
-            figures.duty_cycle_shares,
+            plots.duty_cycle_shares,
             {name: duty["cases"][name] for name in comparison.duty_tracks},
             labels,
             colours,
@@ -167,32 +176,28 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
     return drawn
 
 
-def _page(comparison, results, labels, drawn: Sequence[ReportFigure], schedule) -> str:
+def _page(comparison, results, labels, drawn: Sequence[ReportFigure], schedule, figures: bool = True) -> str:
     data = comparison.data
     by_key = {figure.key: figure for figure in drawn}
+
+    def shown(key: str) -> str:
+        return figure_html(by_key[key]) if key in by_key else ""
+
     sections: list[tuple[str, str, str]] = []  # (anchor, title, body)
     sections.append(("summary", "Summary", _summary(comparison, labels)))
     sections.append(("cases", "Cases and parameters", _cases_section(comparison, results, labels)))
-    timeline = figure_html(by_key["phase_timeline"]) + _phase_table(results, labels)
-    sections.append(("timeline", "Phase timeline", timeline))
+    sections.append(("timeline", "Phase timeline", shown("phase_timeline") + _phase_table(results, labels)))
     overlays = "".join(figure_html(drawn) for key, drawn in by_key.items() if key.startswith("overlays_"))
-    sections.append(("overlays", "Time histories", overlays))
+    if overlays:
+        sections.append(("overlays", "Time histories", overlays))
     if "pin_load_heat_map" in by_key:
-        sections.append(("heat-map", "Pin load over node and time", figure_html(by_key["pin_load_heat_map"])))
-        sections.append(
-            (
-                "wear",
-                "Wear maps",
-                figure_html(by_key["pin_wear_vs_node"])
-                + figure_html(by_key["groove_wear_vs_angle"])
-                + _wear_table(data, labels),
-            )
-        )
+        sections.append(("heat-map", "Pin load over node and time", shown("pin_load_heat_map")))
+    if any(result.kind == "gearshift" for result in results):
+        wear = shown("pin_wear_vs_node") + shown("groove_wear_vs_angle") + _wear_table(data, labels)
+        sections.append(("wear", "Wear maps" if figures else "Wear", wear))
     if data.get("duty_cycle"):
         sections.append(("duty-cycle", "Duty cycle", _duty_section(data["duty_cycle"], labels, by_key, schedule)))
-    verdict = _verdict_table(data, labels)
-    if "metrics_relative" in by_key:
-        verdict += figure_html(by_key["metrics_relative"])
+    verdict = _verdict_table(data, labels) + shown("metrics_relative")
     sections.append(("verdict", "Verdict: which case wins each metric", verdict))
     if data["failed"]:
         sections.append(("failed", "Cases that did not run", _failed_table(data["failed"])))
@@ -209,12 +214,18 @@ def _page(comparison, results, labels, drawn: Sequence[ReportFigure], schedule) 
     )
     if data.get("command"):
         meta += f"<br><code>{html.escape(data['command'])}</code>"
+    skipped = (
+        ""
+        if figures
+        else '<p class="box">Figures skipped (<code>--no-figures</code>): this page has the tables and the '
+        "verdicts only; run the command without <code>--no-figures</code> to draw them.</p>"
+    )
     return (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         '<meta name="viewport" content="width=device-width, initial-scale=1">'
         '<link rel="icon" href="data:,">'
         f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body><main>"
-        f'<h1>{html.escape(title)}</h1><p class="meta">{meta}</p><nav><ol>{toc}</ol></nav>{body}'
+        f'<h1>{html.escape(title)}</h1><p class="meta">{meta}</p>{skipped}<nav><ol>{toc}</ol></nav>{body}'
         "</main></body></html>\n"
     )
 

@@ -40,15 +40,15 @@ def comparison_folder(out_dir):
         yield out
 
 
-def write_outputs(comparison, out_dir, schedule=None, report: bool = True) -> dict[str, Path]:
-    """Write the report (optionally) and then comparison.json; list them with every case's files."""
+def write_outputs(comparison, out_dir, schedule=None, report: bool = True, figures: bool = True) -> dict[str, Path]:
+    """Write the report (optionally, with or without its figures) and then comparison.json; list every file."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = {}
     for run in comparison.good:
         files.update({f"{run.label}/{key}": path for key, path in run.files.items()})
     if report and comparison.good:
-        files.update(write_report(comparison, out, schedule))
+        files.update(write_report(comparison, out, schedule, figures))
     files["comparison"] = out / COMPARISON_FILE
     with atomic_write(files["comparison"], "w") as handle:
         handle.write(json.dumps(comparison.data, indent=2) + "\n")

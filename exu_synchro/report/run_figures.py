@@ -1,4 +1,10 @@
-"""Figures of a run (matplotlib imported lazily, Agg backend, no display needed)."""
+"""Figures of a run (matplotlib imported lazily, Agg backend, no display needed).
+
+Saving is kept quick: a series is drawn decimated to its extrema per pixel
+column (:func:`decimate`; the saved data are never touched), and the layout is
+fixed margins, not matplotlib's constrained layout, which draws every text of
+the figure once more to measure it.
+"""
 
 from __future__ import annotations
 
@@ -9,9 +15,21 @@ import numpy as np
 from ..units import RPM_PER_RAD_S
 from .files import save_figure
 
-__all__ = ["plot_result", "plot_gearshift", "plot_synchronizer", "save_figures", "shade_phases", "plain_text"]
+__all__ = [
+    "plot_result",
+    "plot_gearshift",
+    "plot_synchronizer",
+    "save_figures",
+    "shade_phases",
+    "plain_text",
+    "decimate",
+    "fixed_margins",
+    "RUN_FIGURES",
+]
 
 DPI = 110
+#: figure name -> file written by :func:`save_figures`
+RUN_FIGURES = {"performance": "performance.png"}
 
 
 def _pyplot():
@@ -32,6 +50,69 @@ def plain_text(text) -> str:
     """
     text = str(text).replace("$", r"\$")
     return f" {text}" if text.startswith("_") else text
+
+
+def decimate(x, y, columns: int):
+    """The points of a series to draw at ``columns`` pixel columns: the first and the last, each column's extrema.
+
+    The range of ``x`` (ascending) is cut into ``columns`` equal bins and the
+    smallest and the largest ``y`` of every bin are kept, in their order, so
+    that every peak, dip and step stays where it is on the figure; a series
+    with no more than two points per column is returned as it is.
+
+    Parameters
+    ----------
+    x, y : (N,) array
+    columns : int
+        Width of the axes in pixels (an upper bound is fine).
+
+    Returns
+    -------
+    x, y : (M,) arrays, M <= 2 columns + 2
+    """
+    x, y = np.asarray(x), np.asarray(y)
+    if x.size <= 2 * columns + 2:
+        return x, y
+    edges = np.searchsorted(x, np.linspace(x[0], x[-1], columns + 1)[1:-1])
+    starts = np.unique(np.concatenate(([0], edges)))
+    starts = starts[starts < x.size]
+    keep = [0, x.size - 1]
+    for start, stop in zip(starts, np.append(starts[1:], x.size)):
+        window = y[start:stop]
+        keep += [start + int(np.argmin(window)), start + int(np.argmax(window))]
+    keep = np.unique(keep)
+    return x[keep], y[keep]
+
+
+def _line(axes, x, y, **style):
+    """``axes.plot`` of a decimated series (:func:`decimate` at the width of ``axes`` in pixels)."""
+    columns = int(axes.get_position().width * axes.figure.get_figwidth() * DPI) + 1
+    return axes.plot(*decimate(x, y, columns), **style)
+
+
+def fixed_margins(
+    width: float,
+    height: float,
+    left: float = 0.8,
+    right: float = 0.25,
+    top: float = 0.8,
+    wspace: float = 0.2,
+    hspace: float = 0.4,
+) -> dict[str, float]:
+    """Grid parameters (``gridspec_kw``) of a ``width`` x ``height`` inch figure with fixed room for text.
+
+    ``left``, ``right`` and ``top`` are inches (axis labels, a twin axis, a
+    title and the phase names), the bottom keeps 0.6 inch for the time axis;
+    ``wspace`` and ``hspace`` are fractions of an axes' size.
+    """
+    return {
+        "left": left / width,
+        "right": 1.0 - right / width,
+        "bottom": 0.6 / height,
+        "top": 1.0 - top / height,
+        "wspace": wspace,
+        "hspace": hspace,
+    }
 
 
 def shade_phases(axes, phases, label: bool = False):
@@ -68,25 +149,25 @@ def plot_gearshift(result, path=None):
     m = result.metrics
     motor_driven = "motor_torque" in s
     if motor_driven:
-        figure = plt.figure(figsize=(12, 11), constrained_layout=True)
-        grid = figure.add_gridspec(3, 2, height_ratios=(1.0, 1.0, 0.8))
+        figure = plt.figure(figsize=(12, 11))
+        grid = figure.add_gridspec(3, 2, height_ratios=(1.0, 1.0, 0.8), **fixed_margins(12, 11, right=0.8))
         axes = np.array([[figure.add_subplot(grid[row, column]) for column in range(2)] for row in range(2)])
         _plot_cam_drive(figure.add_subplot(grid[2, :]), result)
     else:
-        figure, axes = plt.subplots(2, 2, figsize=(12, 8), constrained_layout=True)
+        figure, axes = plt.subplots(2, 2, figsize=(12, 8), gridspec_kw=fixed_margins(12, 8))
     speed, travel, force, loads = axes.ravel()
-    speed.plot(t_ms, s["pin_speed"], label="pin (groove entrance)")
-    speed.plot(t_ms, s["sleeve_speed"], label="sleeve", ls="--")
+    _line(speed, t_ms, s["pin_speed"], label="pin (groove entrance)")
+    _line(speed, t_ms, s["sleeve_speed"], label="sleeve", ls="--")
     speed.set_ylabel("axial speed [m/s]")
-    travel.plot(t_ms, s["sleeve_position"] * 1e3, label="sleeve")
-    travel.plot(t_ms, s["groove_lift"] * 1e3, label="groove lift h(theta)", ls=":")
+    _line(travel, t_ms, s["sleeve_position"] * 1e3, label="sleeve")
+    _line(travel, t_ms, s["groove_lift"] * 1e3, label="groove lift h(theta)", ls=":")
     travel.set_ylabel("displacement [mm]")
     for impact in m["impacts"]:
         travel.axvline(impact["time"] * 1e3, color="tab:red", lw=0.6)
     sync = next(p for p in result.phases if p.name == "II")
     window = (result.time >= sync.start - 5e-3) & (result.time <= sync.start + 10e-3)
-    force.plot(t_ms[window], s["pin_contact_force"][window], label="pin contact force")
-    force.plot(t_ms[window], s["fork_force"][window], label="fork force on the sleeve", ls="--")
+    _line(force, t_ms[window], s["pin_contact_force"][window], label="pin contact force")
+    _line(force, t_ms[window], s["fork_force"][window], label="fork force on the sleeve", ls="--")
     force.axvline(sync.start * 1e3, color="k", lw=0.6)
     force.set_ylabel("force [N]")
     force.set_title("around the start of synchronization (ring contact)", fontsize=9)
@@ -127,12 +208,12 @@ def _plot_cam_drive(axes, result):
     t_ms = result.time * 1e3
     s = result.series
     m = result.metrics
-    axes.plot(t_ms, s["cam_speed"] * RPM_PER_RAD_S, color="tab:blue", label="cam speed")
+    _line(axes, t_ms, s["cam_speed"] * RPM_PER_RAD_S, color="tab:blue", label="cam speed")
     axes.set_ylabel("cam speed [rpm]", color="tab:blue")
     axes.set_xlabel("time [ms]")
     torques = axes.twinx()
-    torques.plot(t_ms, s["motor_torque"], color="tab:red", ls="--", label="motor torque at the cam")
-    torques.plot(t_ms, s["cam_load_torque"], color="tab:green", ls=":", label="groove load torque h'(theta) F")
+    _line(torques, t_ms, s["motor_torque"], color="tab:red", ls="--", label="motor torque at the cam")
+    _line(torques, t_ms, s["cam_load_torque"], color="tab:green", ls=":", label="groove load torque h'(theta) F")
     torques.set_ylabel("torque at the cam [N m]")
     shade_phases(axes, result.phases, label=True)
     axes.grid(alpha=0.3)
@@ -152,19 +233,19 @@ def plot_synchronizer(result, path=None):
     plt = _pyplot()
     t_ms = result.time * 1e3
     s = result.series
-    figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True, constrained_layout=True)
-    axes[0].plot(t_ms, s["omega_s"] * RPM_PER_RAD_S, label="sleeve")
-    axes[0].plot(t_ms, s["omega_r"] * RPM_PER_RAD_S, label="ring", ls="--")
-    axes[0].plot(t_ms, s["omega_g"] * RPM_PER_RAD_S, label="gear")
+    figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True, gridspec_kw=fixed_margins(9, 10))
+    _line(axes[0], t_ms, s["omega_s"] * RPM_PER_RAD_S, label="sleeve")
+    _line(axes[0], t_ms, s["omega_r"] * RPM_PER_RAD_S, label="ring", ls="--")
+    _line(axes[0], t_ms, s["omega_g"] * RPM_PER_RAD_S, label="gear")
     axes[0].set_ylabel("speed [rpm]")
-    axes[1].plot(t_ms, s["shift_force"], label="shift force")
-    axes[1].plot(t_ms, s["cone_normal_force"], label="cone normal force (multiplier)", ls="--")
+    _line(axes[1], t_ms, s["shift_force"], label="shift force")
+    _line(axes[1], t_ms, s["cone_normal_force"], label="cone normal force (multiplier)", ls="--")
     axes[1].set_ylabel("force [N]")
-    axes[2].plot(t_ms, s["x_s"] * 1e3, label="sleeve x_s")
-    axes[2].plot(t_ms, s["x_r"] * 1e3, label="ring x_r")
+    _line(axes[2], t_ms, s["x_s"] * 1e3, label="sleeve x_s")
+    _line(axes[2], t_ms, s["x_r"] * 1e3, label="ring x_r")
     axes[2].set_ylabel("displacement [mm]")
-    axes[3].plot(t_ms, s["cone_torque"], label="cone torque on ring")
-    axes[3].plot(t_ms, s["index_torque"], label="index torque (blocker capacity)", ls=":")
+    _line(axes[3], t_ms, s["cone_torque"], label="cone torque on ring")
+    _line(axes[3], t_ms, s["index_torque"], label="index torque (blocker capacity)", ls=":")
     axes[3].set_ylabel("torque [N m]")
     axes[3].set_xlabel("time [ms]")
     for i, ax in enumerate(axes):
@@ -184,10 +265,9 @@ def plot_synchronizer(result, path=None):
 
 
 def save_figures(result, out_dir) -> dict[str, Path]:
-    """Write the run's figures as PNG into ``out_dir``; returns name -> path."""
+    """Write the run's figures (:data:`RUN_FIGURES`) as PNG into ``out_dir``; returns name -> path."""
     plt = _pyplot()
-    out = Path(out_dir)
-    path = out / "performance.png"
+    path = Path(out_dir) / RUN_FIGURES["performance"]
     figure = plot_result(result, path)
     plt.close(figure)
     return {"performance": path}

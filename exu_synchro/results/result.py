@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..report.files import atomic_write
-from ..report.run_figures import plot_result, save_figures
+from ..report.run_figures import RUN_FIGURES, plot_result, save_figures
 
 __all__ = ["ShiftResult", "GearshiftResult", "PhaseInterval", "trapezoid_integral", "plain", "evaluate_outputs"]
 
@@ -140,8 +140,8 @@ class ShiftResult:
         """Performance diagram of the run (matplotlib figure; saved when ``path`` is given)."""
         return plot_result(self, path)
 
-    def save(self, out_dir) -> dict[str, Path]:
-        """Write timeseries.csv, the figures and, last, summary.json into ``out_dir``.
+    def save(self, out_dir, figures: bool = True) -> dict[str, Path]:
+        """Write timeseries.csv, the figures (unless ``figures`` is false) and, last, summary.json into ``out_dir``.
 
         Every file is written atomically and an earlier summary.json is removed
         first, so a summary.json in the folder means the other files are
@@ -151,7 +151,11 @@ class ShiftResult:
         out.mkdir(parents=True, exist_ok=True)
         (out / "summary.json").unlink(missing_ok=True)
         files = {"timeseries": self.to_csv(out / "timeseries.csv")}
-        files.update(save_figures(self, out))
+        if figures:
+            files.update(save_figures(self, out))
+        else:  # figures of an earlier run would not match these files
+            for name in RUN_FIGURES.values():
+                (out / name).unlink(missing_ok=True)
         files["summary"] = self.save_summary(out / "summary.json")
         return files
 

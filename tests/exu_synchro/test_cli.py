@@ -15,11 +15,15 @@ import pytest
 from exu_synchro.cases import parse_case, read_case_data
 from exu_synchro.cli import main
 from exu_synchro.report.files import LOCK_FILE
+from exu_synchro.report.outputs import REPORT_FILE
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = ROOT / "cases"
 SYNCHRONIZER = CASES / "generic_synchronizer.toml"
 FORCE_CONTROL = CASES / "generic_synchronizer_force_control.toml"
+CYCLOIDAL = CASES / "robotized_2to3_cycloidal.toml"
+#: imported by the simulation and its figures only: checking a case file needs neither
+ENGINE_MODULES = ("exudyn", "matplotlib", "exu_synchro.simulation", "exu_synchro.comparison")
 
 
 def _force_names(monkeypatch, names: dict[str, str]):
@@ -84,7 +88,7 @@ def _refused_before_simulating(monkeypatch):
     def not_here(*arguments):
         raise AssertionError("simulated although the output folder is unusable")
 
-    monkeypatch.setattr("exu_synchro.cli.simulate", not_here)
+    monkeypatch.setattr("exu_synchro.simulation.simulate", not_here)  # the CLI imports it when it runs
     monkeypatch.setattr("exu_synchro.comparison.runner.simulate", not_here)
 
 
@@ -139,7 +143,7 @@ def test_an_internal_error_is_one_line_with_its_type_and_place(tmp_path, monkeyp
     def broken(case, integrator):
         return {}["missing"]
 
-    monkeypatch.setattr("exu_synchro.cli.simulate", broken)
+    monkeypatch.setattr("exu_synchro.simulation.simulate", broken)
     assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "out")]) == 1
     errors = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("warning:")]
     assert errors == [f"error: internal error KeyError: 'missing' (at {Path(__file__).name}:{_line_of(broken)})"]
@@ -147,3 +151,57 @@ def test_an_internal_error_is_one_line_with_its_type_and_place(tmp_path, monkeyp
 
 def _line_of(function) -> int:
     return function.__code__.co_firstlineno + 1
+
+
+def _bad_copy(folder: Path) -> Path:
+    """The shipped 2->3 case with one value out of range (its [pin] is valid, so every validator runs)."""
+    text = CYCLOIDAL.read_text()
+    path = folder / "bad.toml"
+    path.write_text(text.replace("[fork]\nmass_kg =", "[fork]\nmass_kg = -1.0 #", 1))
+    return path
+
+
+def test_a_bad_case_file_is_reported_without_importing_the_engine(tmp_path):
+    bad = _bad_copy(tmp_path)
+    assert bad.read_text() != CYCLOIDAL.read_text()
+    script = (
+        "import sys\n"
+        "import exu_synchro\n"
+        "from exu_synchro import load_case, CaseError\n"  # the public names still import
+        "from exu_synchro.cli import main\n"
+        f"code = main(['run', {str(bad)!r}, '--out', {str(tmp_path / 'out')!r}])\n"
+        f"print(code, [name for name in {ENGINE_MODULES!r} if name in sys.modules])\n"
+    )
+    finished = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert finished.stdout.split("\n")[-2] == "2 []", finished.stdout + finished.stderr
+    assert "fork.mass_kg" in finished.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_public_names_are_imported_on_first_use():
+    import exu_synchro
+
+    assert exu_synchro.simulate is __import__("exu_synchro.simulation").simulation.simulate
+    assert set(exu_synchro.__all__) <= set(dir(exu_synchro))
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        exu_synchro.nothing  # noqa: B018
+
+
+def test_run_writes_the_figure_unless_no_figures(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["run", str(SYNCHRONIZER), "--out", str(out)]) == 0
+    assert (out / "performance.png").stat().st_size > 20_000
+    assert main(["run", str(SYNCHRONIZER), "--out", str(out), "--no-figures"]) == 0
+    assert {path.name for path in out.iterdir()} == {"summary.json", "timeseries.csv"}  # the old figure removed
+    assert "performance.png" not in capsys.readouterr().out.splitlines()[-1]
+
+
+def test_compare_without_figures_writes_a_report_that_says_so(tmp_path, capsys):
+    out = tmp_path / "out"
+    arguments = ["compare", str(SYNCHRONIZER), str(FORCE_CONTROL), "--out", str(out), "--jobs", "1"]
+    assert main([*arguments, "--no-progress", "--no-figures"]) == 0
+    capsys.readouterr()
+    assert not list(out.rglob("*.png"))
+    page = (out / REPORT_FILE).read_text()
+    assert "Figures skipped" in page and "data:image/png" not in page
+    assert 'id="verdict"' in page and 'id="timeline"' in page
