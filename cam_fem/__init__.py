@@ -25,24 +25,49 @@ Engineering Technical Conferences (DETC'04), Salt Lake City, 2004, paper
 DETC04/DAC-57322.
 """
 
-from . import defaults, flank_laws, follower, groove, hertz, motion_laws, pin, timoshenko, wear
-from .defaults import DEFAULTS, PinCamDefaults
-from .flank_laws import FlankLaw, HertzLineFlankLaw, HertzPointFlankLaw, LinearFlankLaw
-from .follower import DynamicResult, FollowerSystem
-from .groove import ContactGeometry, GrooveFlank, ParametricSurface, contact_geometry, contact_stiffness
-from .hertz import (
-    EllipticalContact,
-    LineContact,
-    effective_modulus,
-    elliptical_contact,
-    line_contact,
-    relative_curvatures,
-    secant_foundation_modulus,
-)
-from .motion_laws import DwellRiseDwell, MotionLaw
-from .pin import PinModel, PinSection, StaticResult
-from .timoshenko import assemble, element_matrices, shear_coefficient_circle
-from .wear import WearResult, accumulate_wear, sliding_speed, uniformity_index
+import importlib
+
+#: public name -> the submodule defining it; submodules are imported on first use (PEP 562), so that
+#: ``import cam_fem`` (which validating a case needs) does not import scipy's sparse and ODE solvers
+_SUBMODULE_OF = {
+    **{name: "defaults" for name in ("DEFAULTS", "PinCamDefaults")},
+    **{name: "flank_laws" for name in ("FlankLaw", "HertzLineFlankLaw", "HertzPointFlankLaw", "LinearFlankLaw")},
+    **{name: "follower" for name in ("DynamicResult", "FollowerSystem")},
+    **{
+        name: "groove"
+        for name in ("ContactGeometry", "GrooveFlank", "ParametricSurface", "contact_geometry", "contact_stiffness")
+    },
+    **{
+        name: "hertz"
+        for name in (
+            "EllipticalContact",
+            "LineContact",
+            "effective_modulus",
+            "elliptical_contact",
+            "line_contact",
+            "relative_curvatures",
+            "secant_foundation_modulus",
+        )
+    },
+    **{name: "motion_laws" for name in ("DwellRiseDwell", "MotionLaw")},
+    **{name: "pin" for name in ("PinModel", "PinSection", "StaticResult")},
+    **{name: "timoshenko" for name in ("assemble", "element_matrices", "shear_coefficient_circle")},
+    **{name: "wear" for name in ("WearResult", "accumulate_wear", "sliding_speed", "uniformity_index")},
+}
+_SUBMODULES = ("defaults", "flank_laws", "follower", "groove", "hertz", "motion_laws", "pin", "timoshenko", "wear")
+
+
+def __getattr__(name: str):
+    if name in _SUBMODULES:
+        return importlib.import_module(f".{name}", __name__)
+    if name in _SUBMODULE_OF:
+        return getattr(importlib.import_module(f".{_SUBMODULE_OF[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(__all__)
+
 
 __all__ = [
     "defaults",

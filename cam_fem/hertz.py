@@ -71,8 +71,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.special import ellipe, ellipkm1, elliprd
 
 __all__ = [
     "effective_modulus",
@@ -144,6 +142,11 @@ def ellipse_shape(A: float, B: float):
     (Johnson section 4.2; see module docstring). Solved by Brent's method in
     ``log(b/a)`` to ``~1e-15`` relative.
     """
+    # scipy imported here, not at the top: the line contact (what a case check needs) uses numpy alone,
+    # and a command line that only validates a case should not wait for scipy (~0.6 s)
+    from scipy.optimize import brentq
+    from scipy.special import elliprd
+
     if not (A > 0.0 and B > 0.0):
         raise ValueError(f"elliptical contact needs A > 0 and B > 0, got A={A!r}, B={B!r}")
     lo, hi = (A, B) if A <= B else (B, A)
@@ -231,6 +234,8 @@ def elliptical_contact(A: float, B: float, e_star: float, load: float) -> Ellipt
     -------
     EllipticalContact
     """
+    from scipy.special import ellipe, ellipkm1, elliprd  # see ellipse_shape
+
     if load <= 0.0:
         raise ValueError(f"load must be positive, got {load!r}")
     if e_star <= 0.0:
