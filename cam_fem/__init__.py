@@ -55,6 +55,7 @@ _SUBMODULE_OF = {
     **{name: "wear" for name in ("WearResult", "accumulate_wear", "sliding_speed", "uniformity_index")},
 }
 _SUBMODULES = ("defaults", "flank_laws", "follower", "groove", "hertz", "motion_laws", "pin", "timoshenko", "wear")
+__all__ = [*_SUBMODULES, *_SUBMODULE_OF]
 
 
 def __getattr__(name: str):
@@ -67,48 +68,3 @@ def __getattr__(name: str):
 
 def __dir__():
     return sorted(__all__)
-
-
-__all__ = [
-    "defaults",
-    "flank_laws",
-    "follower",
-    "groove",
-    "hertz",
-    "motion_laws",
-    "pin",
-    "timoshenko",
-    "wear",
-    "DEFAULTS",
-    "PinCamDefaults",
-    "FlankLaw",
-    "HertzLineFlankLaw",
-    "HertzPointFlankLaw",
-    "LinearFlankLaw",
-    "DynamicResult",
-    "FollowerSystem",
-    "ContactGeometry",
-    "GrooveFlank",
-    "ParametricSurface",
-    "contact_geometry",
-    "contact_stiffness",
-    "EllipticalContact",
-    "LineContact",
-    "effective_modulus",
-    "elliptical_contact",
-    "line_contact",
-    "relative_curvatures",
-    "secant_foundation_modulus",
-    "DwellRiseDwell",
-    "MotionLaw",
-    "PinModel",
-    "PinSection",
-    "StaticResult",
-    "assemble",
-    "element_matrices",
-    "shear_coefficient_circle",
-    "WearResult",
-    "accumulate_wear",
-    "sliding_speed",
-    "uniformity_index",
-]
