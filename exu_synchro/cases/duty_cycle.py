@@ -19,32 +19,18 @@ from .limits import (
     MAX_SCHEDULE_LINES,
     CaseName,
     Description,
-    GearNumber,
     Label,
-    VehicleSpeedKmh,
     bounded,
 )
+from .sections import GearChange
 
 __all__ = ["ScheduledShift", "DutyCycle", "shift_case_data"]
 
 
-class ScheduledShift(CaseModel):
+class ScheduledShift(GearChange):
     """One line of the shift schedule: gears, vehicle speed and how often it happens."""
 
-    from_gear: GearNumber
-    to_gear: GearNumber
-    vehicle_speed_kmh: VehicleSpeedKmh
     count: bounded(1, 10**9, "", "shifts per counts basis (a car shifts about 1e6 times in its life)", integer=True)
-
-    @model_validator(mode="after")
-    def _different_gears(self):
-        if self.from_gear == self.to_gear:
-            raise ValueError("to_gear: must differ from from_gear")
-        return self
-
-    @property
-    def label(self) -> str:
-        return f"{self.from_gear}->{self.to_gear}"
 
 
 class DutyCycle(CaseModel):

@@ -23,33 +23,22 @@ from .base import CaseModel
 from .limits import (
     CaseName,
     Description,
-    GearNumber,
     InertiaKgm2,
     LubricatedFriction,
     SleeveMassKg,
     SlidingForceN,
     SplashNms,
     TravelMm,
-    VehicleSpeedKmh,
     bounded,
 )
-from .sections import Blocker, Clearances, Cone, ConeFriction, Detent, Oil, RingBody, Simulation
+from .sections import Blocker, Clearances, Cone, ConeFriction, Detent, GearChange, Oil, RingBody, Simulation
 
 __all__ = ["GearshiftCase", "CamMotor"]
 
 
-class GearboxSection(CaseModel):
+class GearboxSection(GearChange):
     preset: Literal["seed003"]
-    from_gear: GearNumber
-    to_gear: GearNumber
-    vehicle_speed_kmh: VehicleSpeedKmh
     wheel_radius_m: bounded(0.15, 0.8, "m", "rolling radii of small cars (0.25 m) to heavy trucks (0.55 m)")
-
-    @model_validator(mode="after")
-    def _different_gears(self):
-        if self.from_gear == self.to_gear:
-            raise ValueError("to_gear: must differ from from_gear")
-        return self
 
     @property
     def sleeve_speed(self) -> float:

@@ -23,6 +23,7 @@ from .limits import (
     ChamferAngleDeg,
     ClearanceMm,
     DurationMs,
+    GearNumber,
     InertiaKgm2,
     LubricatedFriction,
     RingMassKg,
@@ -30,12 +31,14 @@ from .limits import (
     SplashNms,
     SynchronizerRadiusM,
     TravelMm,
+    VehicleSpeedKmh,
     bounded,
     limits_of,
 )
 
 __all__ = [
     "ConeHalfAngleDeg",
+    "GearChange",
     "ConeWedgingWarning",
     "ConeFriction",
     "Cone",
@@ -252,3 +255,21 @@ class Simulation(CaseModel):
                 f"{self.end_time_ms / MAX_STEPS:.3g} ms or a shorter end time"
             )
         return self
+
+
+class GearChange(CaseModel):
+    """The gears and vehicle speed of one shift (a gearshift case's gearbox, a duty-cycle line)."""
+
+    from_gear: GearNumber
+    to_gear: GearNumber
+    vehicle_speed_kmh: VehicleSpeedKmh
+
+    @model_validator(mode="after")
+    def _different_gears(self):
+        if self.from_gear == self.to_gear:
+            raise ValueError("to_gear: must differ from from_gear")
+        return self
+
+    @property
+    def label(self) -> str:
+        return f"{self.from_gear}->{self.to_gear}"
