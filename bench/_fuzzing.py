@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from exu_synchro import cli
-from exu_synchro.cases import load_case
+from exu_synchro.cases import load_case, read_case_data
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
@@ -171,8 +171,8 @@ class Mutation:
 
 
 def shipped_cases() -> dict[str, dict]:
-    """File name -> parsed content of every shipped case."""
-    return {path.name: tomllib.loads(path.read_text(encoding="utf-8")) for path in sorted(CASES.glob("*.toml"))}
+    """File name -> data of every shipped case, its ``extends`` resolved (a mutation is a whole file)."""
+    return {path.name: read_case_data(path) for path in sorted(CASES.glob("*.toml"))}
 
 
 def _path_name(path: tuple) -> str:

@@ -5,6 +5,7 @@ the groove flanks, the cam motion laws, the groove flank geometry and Reye
 wear, after Pennestrì et al. (2004). Submodules:
 
 - :mod:`cam_fem.motion_laws` - rise laws and dwell-rise-dwell profiles
+- :mod:`cam_fem.polynomial_family` - the shape term, monotonicity margin and fit of the polynomial law family
 - :mod:`cam_fem.timoshenko` - element matrices, assembly, boundary conditions
 - :mod:`cam_fem.hertz` - relative curvatures, elliptical/line contact, foundation modulus
 - :mod:`cam_fem.groove` - groove flank surface and curvatures, stiffness vs cam angle
@@ -49,12 +50,23 @@ _SUBMODULE_OF = {
             "secant_foundation_modulus",
         )
     },
-    **{name: "motion_laws" for name in ("DwellRiseDwell", "MotionLaw")},
+    **{name: "motion_laws" for name in ("DwellRiseDwell", "MotionLaw", "PolynomialFamily")},
     **{name: "pin" for name in ("PinModel", "PinSection", "StaticResult")},
     **{name: "timoshenko" for name in ("assemble", "element_matrices", "shear_coefficient_circle")},
     **{name: "wear" for name in ("WearResult", "accumulate_wear", "sliding_speed", "uniformity_index")},
 }
-_SUBMODULES = ("defaults", "flank_laws", "follower", "groove", "hertz", "motion_laws", "pin", "timoshenko", "wear")
+_SUBMODULES = (
+    "defaults",
+    "flank_laws",
+    "follower",
+    "groove",
+    "hertz",
+    "motion_laws",
+    "pin",
+    "polynomial_family",
+    "timoshenko",
+    "wear",
+)
 __all__ = [*_SUBMODULES, *_SUBMODULE_OF]
 
 

@@ -33,7 +33,14 @@ harmonic (simple harmonic)    1            acceleration jumps by
 cycloidal                     2            jerk jumps by 4 pi**2 H / beta**3
 3-4-5 polynomial              2            jerk jumps by 60 H / beta**3
 modified trapezoid            2            jerk jumps by 4 pi C_a H / beta**3
+polynomial family             2 (or 3)     jerk jumps by (60 + 6 q(0)) H / beta**3
+                                           and (60 - 6 q(1)) H / beta**3
 ============================  ===========  ====================================
+
+The polynomial family (:class:`PolynomialFamily`, :mod:`cam_fem.polynomial_family`)
+is the 3-4-5 law plus ``u^3 (1-u)^3 q(u)`` with free Legendre coefficients of
+``q``: a search space of C2 laws for a design study (``by_name`` takes its
+coefficients).
 
 Constant speed has an infinite acceleration at the rise ends. It is
 represented honestly: :meth:`ConstantSpeed.acceleration` is zero inside the
@@ -63,6 +70,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import polynomial_family
+
 __all__ = [
     "Operations",
     "ARRAY_OPS",
@@ -73,6 +82,7 @@ __all__ = [
     "Harmonic",
     "Polynomial345",
     "ModifiedTrapezoid",
+    "PolynomialFamily",
     "DwellRiseDwell",
     "constant_speed",
     "cycloidal",
@@ -81,6 +91,7 @@ __all__ = [
     "modified_trapezoid",
     "by_name",
     "LAW_NAMES",
+    "FAMILY_NAMES",
     "time_derivatives",
 ]
 
@@ -303,13 +314,62 @@ class Polynomial345(MotionLaw):
     continuity = 2
 
     def _shape(self, u, ops):
-        u2 = u * u
-        u3 = u2 * u
+        return _shape_345(u)
+
+
+def _shape_345(u):
+    """``(y, y', y'', y''')`` of the 3-4-5 polynomial: arithmetic only, so any medium."""
+    u2 = u * u
+    u3 = u2 * u
+    return (
+        10.0 * u3 - 15.0 * u3 * u + 6.0 * u3 * u2,
+        30.0 * u2 - 60.0 * u3 + 30.0 * u2 * u2,
+        60.0 * u - 180.0 * u2 + 120.0 * u3,
+        60.0 - 360.0 * u + 360.0 * u2,
+    )
+
+
+class PolynomialFamily(MotionLaw):
+    """3-4-5 polynomial plus a shape term with free coefficients (:mod:`cam_fem.polynomial_family`).
+
+    ``y(u) = 10 u^3 - 15 u^4 + 6 u^5 + u^3 (1 - u)^3 sum_k c_k P_k(2u - 1)``
+    (Legendre ``P_k``): zero velocity and acceleration at both ends for every
+    ``c``; ``c = (0,)`` is the 3-4-5 law to the last bit. C2 (the jerk jumps
+    to ``y'''(0) = 60 + 6 q(0)`` and ``y'''(1) = 60 - 6 q(1)`` at the ends),
+    C3 for the coefficients where both vanish.
+
+    Parameters
+    ----------
+    lift, rise_angle : float
+        As :class:`MotionLaw`.
+    coefficients : sequence of float
+        ``c_0 .. c_{n-1}``, 1 to ``polynomial_family.MAX_COEFFICIENTS`` of them.
+
+    Raises
+    ------
+    ValueError
+        If the coefficients do not give a non-decreasing lift, or are too many
+        or out of bounds (:func:`cam_fem.polynomial_family.checked_coefficients`).
+    """
+
+    name = "polynomial_family"
+
+    def __init__(self, lift: float, rise_angle: float, coefficients):
+        super().__init__(lift, rise_angle)
+        self.coefficients = polynomial_family.checked_coefficients(coefficients)
+        self._series = polynomial_family.shape_series(self.coefficients)
+        start, end = polynomial_family.end_jerks(self.coefficients)
+        self.continuity = 3 if max(abs(start), abs(end)) <= 1e-9 * 60.0 else 2
+
+    def _shape(self, u, ops):
+        return tuple(
+            base + term for base, term in zip(_shape_345(u), polynomial_family.shape_term(u, self._series), strict=True)
+        )
+
+    def __repr__(self) -> str:
         return (
-            10.0 * u3 - 15.0 * u3 * u + 6.0 * u3 * u2,
-            30.0 * u2 - 60.0 * u3 + 30.0 * u2 * u2,
-            60.0 * u - 180.0 * u2 + 120.0 * u3,
-            60.0 - 360.0 * u + 360.0 * u2,
+            f"{type(self).__name__}(lift={self.lift_total!r}, rise_angle={self.rise_angle!r}, "
+            f"coefficients={self.coefficients!r})"
         )
 
 
@@ -434,8 +494,11 @@ _LAWS = {
     Polynomial345.name: Polynomial345,
     ModifiedTrapezoid.name: ModifiedTrapezoid,
 }
-#: valid names for :func:`by_name`
+#: the laws :func:`by_name` builds without coefficients
 LAW_NAMES = tuple(_LAWS)
+#: the law families :func:`by_name` builds from their coefficients
+_FAMILIES = {PolynomialFamily.name: PolynomialFamily}
+FAMILY_NAMES = tuple(_FAMILIES)
 
 
 def constant_speed(lift: float, rise_angle: float) -> ConstantSpeed:
@@ -463,26 +526,38 @@ def modified_trapezoid(lift: float, rise_angle: float) -> ModifiedTrapezoid:
     return ModifiedTrapezoid(lift, rise_angle)
 
 
-def by_name(name: str, lift: float, rise_angle: float) -> MotionLaw:
+def by_name(name: str, lift: float, rise_angle: float, coefficients=None) -> MotionLaw:
     """Motion law from its case-file name.
 
     Parameters
     ----------
     name : str
-        One of ``LAW_NAMES``: "constant_speed", "cycloidal", "harmonic",
-        "polynomial_345", "modified_trapezoid".
+        One of ``LAW_NAMES`` ("constant_speed", "cycloidal", "harmonic",
+        "polynomial_345", "modified_trapezoid") or of ``FAMILY_NAMES``
+        ("polynomial_family").
     lift, rise_angle : float
         Total lift [m] and rise angle [rad].
+    coefficients : sequence of float, optional
+        The coefficients of a family (required for one, refused for the other laws).
 
     Raises
     ------
     ValueError
-        If the name is unknown (the message lists the valid names).
+        If the name is unknown (the message lists the valid names), the
+        coefficients are missing for a family or given for another law, or
+        the family refuses them.
     """
+    if isinstance(name, str) and name in _FAMILIES:
+        if coefficients is None:
+            raise ValueError(f"motion law {name!r} needs its coefficients")
+        return _FAMILIES[name](lift, rise_angle, coefficients)
     try:
         cls = _LAWS[name]
     except (KeyError, TypeError):
-        raise ValueError(f"unknown motion law {name!r}; valid names: {', '.join(LAW_NAMES)}") from None
+        valid = ", ".join(LAW_NAMES + FAMILY_NAMES)
+        raise ValueError(f"unknown motion law {name!r}; valid names: {valid}") from None
+    if coefficients is not None:
+        raise ValueError(f"motion law {name!r} takes no coefficients (only {', '.join(FAMILY_NAMES)} does)")
     return cls(lift, rise_angle)
 
 

@@ -1,4 +1,4 @@
-"""Command line: ``exu-synchro run|compare|demo`` (thin; the Python façade does the work).
+"""Command line: ``exu-synchro run|compare|demo|study`` (thin; the Python façade does the work).
 
 Exit status: 0 success, 2 bad input (file, field, reason on stderr; an unusable
 ``--out`` or one locked by another comparison, found before anything runs), 1
@@ -17,6 +17,7 @@ import argparse
 import contextlib
 import signal
 import sys
+import tomllib
 import warnings
 from pathlib import Path
 
@@ -53,6 +54,16 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument(
         "--no-figures", action="store_true", help="write no PNG figure (summary.json and timeseries.csv only)"
+    )
+    run.add_argument(
+        "--set",
+        type=_override,
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        dest="overrides",
+        help="set a value of the case before it is validated (repeatable): KEY is dotted (cam.speed_rpm), "
+        'VALUE a TOML value (180, 6.5, true, [0.0, 37.5], "cycloidal"; a bare word is a string)',
     )
     compare = commands.add_parser(
         "compare",
@@ -102,6 +113,24 @@ def _parser() -> argparse.ArgumentParser:
             help="draw no figure: no PNG file, and report.html has its tables and verdicts "
             "but says that the figures were skipped (for batch runs)",
         )
+    study = commands.add_parser(
+        "study",
+        help="run a design study (sweep, sensitivity, Monte Carlo, optimisation) on Dask and write its report",
+    )
+    study.add_argument("study", help='study file (TOML, kind = "study")')
+    study.add_argument("--out", default=None, help="study folder (default: out/studies/<study name>)")
+    study.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="a Dask scheduler (tcp://host:8786) or its scheduler file (.json) to run on an existing cluster; "
+        "'serial' runs in this process (default: a LocalCluster, one worker per core)",
+    )
+    study.add_argument(
+        "--workers", type=_positive_int, default=None, help="LocalCluster workers, >= 1 (default: one per core)"
+    )
+    study.add_argument("--no-progress", action="store_true", help="no progress bar")
+    study.add_argument("--no-figures", action="store_true", help="report.html without figures (for batch runs)")
     return parser
 
 
@@ -116,19 +145,33 @@ def _positive_int(text: str) -> int:
     return value
 
 
-def _run(arguments) -> int:
-    case = load_case(arguments.case)
-    if case.kind == "duty_cycle":
-        raise CaseError(
-            arguments.case,
-            [
-                (
-                    "kind",
-                    "a duty cycle is a shift schedule, not a case to run: "
-                    "use exu-synchro compare CASE ... --duty-cycle FILE",
-                )
-            ],
+def _override(text: str) -> tuple[str, object]:
+    """argparse type of ``--set``: ``KEY=VALUE`` -> ``(key, value)``, the value read as TOML, else a bare string."""
+    key, equals, value = text.partition("=")
+    key = key.strip()
+    if not equals or not key or not value.strip():
+        raise argparse.ArgumentTypeError(f"{text!r} is not KEY=VALUE (e.g. cam.speed_rpm=180)")
+    try:
+        parsed = tomllib.loads(f"value = {value}")
+    except tomllib.TOMLDecodeError:
+        parsed = {"value": value.strip()} if value.strip().isidentifier() else None
+    if parsed is None or set(parsed) != {"value"}:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: the value is not a TOML value (a number, true/false, an array, a quoted string or a word)"
         )
+    return key, parsed["value"]
+
+
+def _run(arguments) -> int:
+    overrides = dict(arguments.overrides)
+    case = load_case(arguments.case, overrides)
+    not_a_run = {
+        "duty_cycle": "a duty cycle is a shift schedule, not a case to run: "
+        "use exu-synchro compare CASE ... --duty-cycle FILE",
+        "study": "a study file runs many cases: use exu-synchro study FILE",
+    }
+    if case.kind in not_a_run:
+        raise CaseError(arguments.case, [("kind", not_a_run[case.kind])])
     # a case name is a label, never a path: the default folder is made from it
     out = Path(arguments.out) if arguments.out else Path("out") / safe_folder_name(case.name)
     check_output_folder(out)
@@ -138,6 +181,8 @@ def _run(arguments) -> int:
     files = result.save(out, figures=not arguments.no_figures)
     metrics = result.metrics
     print(f"{case.name} ({result.kind}, {result.integrator})")
+    if overrides:
+        print("with " + ", ".join(f"{key} = {value!r}" for key, value in overrides.items()))
     print(result.phase_table())
     if result.kind == "gearshift":
         print(
@@ -182,6 +227,35 @@ def _demo(arguments) -> int:
         return EXIT_BAD_INPUT
     duty_cycle = DEFAULT_DUTY_CYCLE if arguments.duty_cycle == "shipped" else arguments.duty_cycle
     return _comparison(cases, arguments, duty_cycle)
+
+
+def _study(arguments) -> int:
+    """Run a study; exit 0 when every run succeeded, 1 when some failed (their rows keep the reasons)."""
+    from .studies import load_study  # validates the study file and its base case before anything runs
+
+    study = load_study(arguments.study)
+    out = Path(arguments.out) if arguments.out else Path("out") / "studies" / safe_folder_name(study.name)
+    check_output_folder(out)
+    result = study.run(
+        out, scheduler=arguments.scheduler, workers=arguments.workers, progress=not arguments.no_progress
+    )
+    report = result.save(figures=not arguments.no_figures)
+    stats = result.stats
+    print(
+        f"{study.name}: {len(result.table)} design points, {stats.run} run ({stats.failed} failed), "
+        f"{stats.reused} taken from {out / 'rows'}; {stats.wall_s:.1f} s on {stats.workers} worker(s)"
+        + (f" after a {stats.startup_s:.1f} s start-up" if stats.startup_s else "")
+    )
+    for _, row in result.failed.head(5).iterrows():
+        print(f"error: run {row['index']}: {row['error']}", file=sys.stderr)
+    if not result.failed.empty:
+        print(
+            f"error: {len(result.failed)} of {len(result.table)} runs did not succeed "
+            f"(every row, with its reason, is in {out / 'rows'})",
+            file=sys.stderr,
+        )
+    print(f"wrote {out / 'rows'}, {out / 'analysis.json'}, {report}")
+    return EXIT_OK if result.failed.empty else EXIT_FAILED
 
 
 def _comparison(cases, arguments, duty_cycle) -> int:
@@ -241,7 +315,7 @@ def main(argv=None) -> int:
         warnings.simplefilter("always")
         warnings.showwarning = _print_warning
         try:
-            return {"run": _run, "compare": _compare, "demo": _demo}[arguments.command](arguments)
+            return {"run": _run, "compare": _compare, "demo": _demo, "study": _study}[arguments.command](arguments)
         except CaseError as error:
             for line in str(error).splitlines():
                 print(f"error: {line}", file=sys.stderr)
@@ -282,6 +356,8 @@ def _simulation_error():
 def _resume_hint(arguments) -> str:
     if arguments.command == "run":
         return ""
+    if arguments.command == "study":
+        return "; every finished run is kept in the study folder's rows/: run the same command to resume"
     return f"; the finished cases are kept in {Path(arguments.out) / 'cases'}: run the same command to resume"
 
 

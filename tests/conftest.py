@@ -1,11 +1,11 @@
 """Shared fixtures: the shipped case files, edited in memory, and running them."""
 
-import copy
-import tomllib
 import warnings
 from pathlib import Path
 
 import pytest
+
+from exu_synchro.cases import read_case_data
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
@@ -13,11 +13,10 @@ CASES = ROOT / "cases"
 
 @pytest.fixture(scope="session")
 def case_data():
-    """Return a function giving the parsed TOML of a shipped case (a fresh copy each call)."""
+    """Return a function giving the data of a shipped case, its ``extends`` resolved (a fresh copy each call)."""
 
     def read(name="generic_synchronizer"):
-        with (CASES / f"{name}.toml").open("rb") as handle:
-            return copy.deepcopy(tomllib.load(handle))
+        return read_case_data(CASES / f"{name}.toml")
 
     return read
 

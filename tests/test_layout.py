@@ -23,6 +23,7 @@ LAYERS = (
     "simulation",
     "reference",
     "comparison",
+    "studies",
     "cli",
 )
 #: the only module that may import exudyn

@@ -3,7 +3,17 @@
 from .base import CaseError, CaseModel
 from .duty_cycle import DutyCycle, ScheduledShift, shift_case_data
 from .gearshift import GearshiftCase
-from .loader import RENAMED, SCHEMAS, case_source, load_case, load_duty_cycle, parse_case, read_case_data
+from .loader import (
+    MAX_EXTENDS_DEPTH,
+    RENAMED,
+    SCHEMAS,
+    case_source,
+    load_case,
+    load_duty_cycle,
+    parse_case,
+    read_case_data,
+)
+from .overrides import OverrideError, apply_overrides
 from .sections import ConeWedgingWarning
 from .synchronizer import SynchronizerCase
 
@@ -14,6 +24,9 @@ __all__ = [
     "parse_case",
     "read_case_data",
     "case_source",
+    "apply_overrides",
+    "OverrideError",
+    "MAX_EXTENDS_DEPTH",
     "SCHEMAS",
     "RENAMED",
     "SynchronizerCase",

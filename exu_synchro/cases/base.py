@@ -9,20 +9,25 @@ That is the only place where a unit conversion happens.
 Sections are strict (a number must be a TOML number, not ``true`` or
 ``"7"``; an integer is a number) and refuse NaN and inf. A problem is one
 line, whatever the input holds: :class:`CaseError` escapes control characters
-and cuts long parts, and :func:`echo` quotes a value short.
+and cuts long parts, and :func:`echo` quotes a value short. :func:`validated`
+turns pydantic's errors into those lines, each naming its field by the dotted
+path of the user's file; :meth:`CaseModel.updated` validates a changed copy
+the same way (docs/parameter_sets.md).
 """
 
 from __future__ import annotations
 
+import re
 import reprlib
 from functools import cache
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, PrivateAttr
+from pydantic import BaseModel, ConfigDict, PrivateAttr, ValidationError
 
 from ..units import SUFFIX_TO_SI, split_suffix
+from .overrides import OverrideError, apply_overrides
 
-__all__ = ["CaseError", "CaseModel", "si_fields", "echo", "one_line"]
+__all__ = ["CaseError", "CaseModel", "si_fields", "echo", "one_line", "validated", "toml_type", "UPDATED"]
 
 #: longest quoted input value in a message
 MAX_ECHO = 60
@@ -99,3 +104,205 @@ class CaseModel(BaseModel):
             return super().__getattr__(name)
         field, conversion = entry
         return _converted(getattr(self, field), conversion)
+
+    def updated(self, changes: dict[str, Any]) -> CaseModel:
+        """A copy with the dotted keys of ``changes`` set, validated again as a case file would be.
+
+        The changes are applied to the raw keys (``model_dump()``: the keys of the
+        file, with their unit suffix), as ``--set`` applies them to a file: a
+        value, not a whole table, each named by its dotted path. The copy's
+        source (its errors, :func:`~exu_synchro.cases.loader.case_source`) is the
+        original's with :data:`UPDATED` appended once. Unlike a file, a renamed
+        key is refused as an unknown key (the renames are a property of files).
+
+        Parameters
+        ----------
+        changes : dict
+            ``{dotted key: value}`` in the units of the key's suffix.
+
+        Returns
+        -------
+        CaseModel
+            A new validated case of the same schema; ``self`` is not changed.
+
+        Raises
+        ------
+        CaseError
+            If a key names a whole table or reaches into a value, or the changed
+            case fails validation (one line per problem, naming the dotted key).
+
+        Examples
+        --------
+        >>> from exu_synchro.cases import load_case
+        >>> case = load_case("cases/robotized_2to3_cycloidal.toml")
+        >>> faster = case.updated({"cam.speed_rpm": 180.0, "synchronizer.cone.half_angle_deg": 6.5})
+        >>> faster.cam.speed_rpm, case.cam.speed_rpm
+        (180.0, 140.0)
+        """
+        source = self._source if self._source.endswith(UPDATED) else self._source + UPDATED
+        try:
+            data = apply_overrides(self.model_dump(), changes)
+        except OverrideError as error:
+            raise CaseError(source, [(error.field, error.reason)]) from None
+        return validated(type(self), data, source)
+
+
+#: appended to the source of a case changed by :meth:`CaseModel.updated`
+UPDATED = " (updated)"
+
+
+def validated(schema: type[CaseModel], data: dict[str, Any], source: str) -> CaseModel:
+    """``data`` validated by ``schema``, its source set; :class:`CaseError` naming every problem by its dotted path."""
+    try:
+        case = schema.model_validate(data)
+    except ValidationError as error:
+        raise CaseError(source, _merge_unit_mistakes([_problem(e, data) for e in error.errors()])) from None
+    case._source = source
+    return case
+
+
+# a model validator names the field it refuses first in its message, relative to its section: "field: reason"
+_FIELD_IN_MESSAGE = re.compile(
+    r"^([a-z_][a-z0-9_]*(?:\.(?:[a-z_][a-z0-9_]*|[0-9]+))*): (.*)$", re.IGNORECASE | re.DOTALL
+)
+#: pydantic type error -> what the field must be
+_EXPECTED = {
+    "float_type": "a number",
+    "int_type": "an integer",
+    "bool_type": "true or false",
+    "string_type": "a string",
+    "list_type": "an array",
+    "model_type": "a table",
+    "dict_type": "a table",
+    "model_attributes_type": "a table",
+}
+_KEY_PART_LENGTH = 40
+
+
+def toml_type(value) -> str:
+    """The TOML name of a parsed value's type, with its article."""
+    for python_type, name in ((bool, "a boolean"), (int, "an integer"), (float, "a float"), (str, "a string")):
+        if isinstance(value, python_type):
+            return name
+    return {list: "an array", dict: "a table"}.get(type(value), "a date or time")
+
+
+def _location(location, data) -> tuple[list[str], Any]:
+    """The path of a pydantic error location in the user's file, and the table holding its last part.
+
+    A tagged union (``synchronizer`` chosen by its ``fidelity``) puts the tag into
+    the location (``synchronizer.simple.cone``); the user's file has no such
+    table, so a part that is not a key of its table but one of its string values
+    is left out.
+    """
+    parts, node, table = [], data, None
+    for part in location:
+        table = node
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        elif isinstance(node, dict) and part in [value for value in node.values() if isinstance(value, str)]:
+            continue
+        else:
+            node = None
+        parts.append(one_line(str(part), _KEY_PART_LENGTH))
+    return parts, table
+
+
+def _field_path(parts) -> str:
+    return ".".join(parts) or "(top level)"
+
+
+def _reason(error: dict[str, Any]) -> str:
+    """What is wrong with the value of one pydantic error, in the words of a case file."""
+    kind = error.get("type", "")
+    message = error.get("msg", "invalid value").removeprefix("Value error, ").replace("Input should be", "must be", 1)
+    context = error.get("ctx", {})
+    if kind == "finite_number":
+        return "must be a finite number (not nan or inf)"
+    if kind == "too_long":
+        return f"must have at most {context.get('max_length')} items, not {context.get('actual_length')}"
+    if kind == "string_too_long":
+        return f"must have at most {context.get('max_length')} characters, not {len(error.get('input', ''))}"
+    if kind in _EXPECTED:
+        given = toml_type(error.get("input"))
+        if kind == "float_type" and given == "an integer":
+            return "must be a number that fits a float (this integer is too large)"
+        return f"must be {_EXPECTED[kind]}, not {given}"
+    return message
+
+
+def _problem(error: dict[str, Any], data: dict[str, Any]):
+    """``(field path, pydantic error type, reason)`` of one pydantic error on ``data``."""
+    kind = error.get("type", "")
+    path, table = _location(error["loc"], data)
+    context = error.get("ctx", {})
+    if kind == "missing":
+        return _field_path(path), kind, "required field is missing"
+    if kind == "extra_forbidden":
+        twin = _unit_twin(error["loc"][-1], table)
+        if twin is not None:
+            return _field_path(path), kind, _wrong_unit(twin)
+        return _field_path(path), kind, "unknown key (misspelt, or a unit suffix missing?)"
+    if kind in ("union_tag_invalid", "union_tag_not_found"):
+        path.append(str(context.get("discriminator", "")).strip("'"))
+        expected = context.get("expected_tags", "")
+        if kind == "union_tag_not_found":
+            return _field_path(path), kind, f"required field is missing (one of {one_line(expected, 60)})"
+        return _field_path(path), kind, f"must be one of {one_line(expected, 60)} (got {echo(context.get('tag'))})"
+    message = _reason(error)
+    named = _FIELD_IN_MESSAGE.match(message) if kind == "value_error" else None
+    if named is not None:
+        path += named.group(1).split(".")
+        message = named.group(2)
+    if "input" in error and not isinstance(error["input"], dict):
+        message += f" (got {echo(error['input'])})"
+    return _field_path(path), kind, message
+
+
+def _stem(key: str) -> str:
+    """A key without its unit suffix; an unknown suffix is the last ``_`` part (``half_angle_rad``)."""
+    stem, suffix = split_suffix(key)
+    return stem if suffix is not None else key.rsplit("_", 1)[0]
+
+
+def _wrong_unit(field: str) -> str:
+    return f"wrong unit suffix: this field is {field} (give the value in {split_suffix(field)[1]})"
+
+
+def _unit_twin(key, table) -> str | None:
+    """A key of ``table`` with a unit suffix and the stem of the unknown ``key`` (``speed_rpm`` for ``speed_rad_s``).
+
+    The twin passed validation, so it is the field the user meant with another
+    unit (as ``--set cam.speed_rad_s=3`` beside the file's ``speed_rpm``).
+    """
+    if not isinstance(table, dict) or not isinstance(key, str):
+        return None
+    return next(
+        (
+            name
+            for name in table
+            if name != key and isinstance(name, str) and split_suffix(name)[1] and _stem(name) == _stem(key)
+        ),
+        None,
+    )
+
+
+def _merge_unit_mistakes(problems):
+    """Report an unknown key plus a missing key of the same stem as one wrong-unit problem."""
+    missing = [path for path, kind, _ in problems if kind == "missing"]
+    merged, consumed = [], set()
+    for path, kind, reason in problems:
+        if kind == "extra_forbidden":
+            section, _, name = path.rpartition(".")
+            twin = next(
+                (m for m in missing if m.rpartition(".")[0] == section and _stem(m.rpartition(".")[2]) == _stem(name)),
+                None,
+            )
+            if twin is not None:
+                consumed.add(twin)
+                merged.append((path, _wrong_unit(twin.rpartition(".")[2])))
+                continue
+        merged.append((path, reason))
+    return [(path, reason) for path, reason in merged if path not in consumed]

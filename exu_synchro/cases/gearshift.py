@@ -13,9 +13,11 @@ stem (:mod:`exu_synchro.cases.base`).
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
+
+from cam_fem import motion_laws, polynomial_family
 
 from ..physics import dog_teeth, friction
 from ..physics.gearbox import Gearbox
@@ -76,15 +78,32 @@ class CamMotor(CaseModel):
         return self
 
 
+#: one coefficient of the polynomial family of groove laws
+_LawCoefficient = bounded(
+    -polynomial_family.COEFFICIENT_BOUND,
+    polynomial_family.COEFFICIENT_BOUND,
+    "",
+    "every monotone law of the family has its coefficients within +-379",
+)
+#: the coefficients ``c_0 .. c_{n-1}`` (their count is checked with the lift, giving the reason)
+_LawCoefficients = Annotated[list[_LawCoefficient], Field(max_length=polynomial_family.MAX_COEFFICIENTS)]
+
+
 class Cam(CaseModel):
     """The barrel cam: groove law, and how it turns (``drive``).
 
     ``drive = "constant_speed"`` (the default, seed 003) needs ``speed_rpm``;
     ``drive = "motor"`` needs a ``[cam.motor]`` table and no ``speed_rpm``
-    (the motor and the load set the speed).
+    (the motor and the load set the speed). ``motion_law = "polynomial_family"``
+    needs ``law_coefficients`` (:class:`cam_fem.motion_laws.PolynomialFamily`:
+    3-4-5 plus ``u^3 (1-u)^3 sum c_k P_k(2u - 1)``), and a non-decreasing lift;
+    the other laws take none.
     """
 
-    motion_law: Literal["constant_speed", "cycloidal", "harmonic", "polynomial_345", "modified_trapezoid"]
+    motion_law: Literal[
+        "constant_speed", "cycloidal", "harmonic", "polynomial_345", "modified_trapezoid", "polynomial_family"
+    ]
+    law_coefficients: _LawCoefficients | None = None
     lift_mm: bounded(1.0, 50.0, "mm", "sleeve travel neutral -> engaged: 8-10 mm in cars, up to 25 mm in trucks")
     rise_angle_deg: bounded(5.0, 300.0, "deg", "a groove rises over part of a turn and dwells over the rest")
     drive: Literal["constant_speed", "motor"] = "constant_speed"
@@ -92,6 +111,23 @@ class Cam(CaseModel):
     motor: CamMotor | None = None
     radius_mm: bounded(5.0, 300.0, "mm", "barrel cams of 20-200 mm diameter")
     groove_friction: LubricatedFriction
+
+    @model_validator(mode="after")
+    def _law_coefficients(self):
+        families = motion_laws.FAMILY_NAMES
+        if self.motion_law in families:
+            if self.law_coefficients is None:
+                raise ValueError(f'law_coefficients: required with motion_law = "{self.motion_law}"')
+            try:
+                polynomial_family.checked_coefficients(self.law_coefficients)
+            except ValueError as error:
+                raise ValueError(f"law_coefficients: {error}") from None
+        elif self.law_coefficients is not None:
+            raise ValueError(
+                f'law_coefficients: not used by motion_law = "{self.motion_law}" (only by '
+                f"{', '.join(families)}); remove it"
+            )
+        return self
 
     @model_validator(mode="after")
     def _drive_data(self):

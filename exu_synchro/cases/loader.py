@@ -6,7 +6,9 @@ suffix, physical ranges, consistency such as cone wedging). Defaults live in
 the shipped case files, not in code: every physical field is required. A key
 that was renamed is refused with its new name (:data:`RENAMED`). A file is
 read only up to :data:`~exu_synchro.cases.limits.MAX_FILE_BYTES`, and TOML
-nested too deep for the parser is refused like any syntax error.
+nested too deep for the parser is refused like any syntax error. A file may
+extend another (``extends``, docs/parameter_sets.md): :func:`read_case_data`
+returns the resolved data, so every reader of a case sees the same values.
 
 Errors are raised as :class:`~exu_synchro.cases.base.CaseError`, one line each,
 naming the field by its dotted path from the top of the file::
@@ -16,24 +18,39 @@ naming the field by its dotted path from the top of the file::
 
 from __future__ import annotations
 
-import re
 import tomllib
 from pathlib import Path
 from typing import Any
 
-from pydantic import ValidationError
-
-from ..units import split_suffix
-from .base import CaseError, CaseModel, echo, one_line
+from .base import CaseError, CaseModel, echo, toml_type, validated
 from .duty_cycle import DutyCycle
 from .gearshift import GearshiftCase
 from .limits import MAX_FILE_BYTES
+from .overrides import OverrideError, apply_overrides, merged, without
+from .study import StudyCase
 from .synchronizer import SynchronizerCase
 
-__all__ = ["SCHEMAS", "RENAMED", "read_case_data", "parse_case", "load_case", "load_duty_cycle", "case_source"]
+__all__ = [
+    "SCHEMAS",
+    "RENAMED",
+    "MAX_EXTENDS_DEPTH",
+    "read_case_data",
+    "parse_case",
+    "load_case",
+    "load_duty_cycle",
+    "case_source",
+]
+
+#: longest ``extends`` chain, the file itself included: a base, a variant of it and a few more levels
+MAX_EXTENDS_DEPTH = 8
 
 #: case kind -> its schema
-SCHEMAS = {"synchronizer": SynchronizerCase, "gearshift": GearshiftCase, "duty_cycle": DutyCycle}
+SCHEMAS = {
+    "synchronizer": SynchronizerCase,
+    "gearshift": GearshiftCase,
+    "duty_cycle": DutyCycle,
+    "study": StudyCase,
+}
 
 #: case kind -> {old key: new key}; an old key is refused with the name to use instead
 RENAMED = {
@@ -46,129 +63,6 @@ RENAMED = {
         "cam.motor.inertia_kg_m2": "cam.motor.inertia_kgm2",
     },
 }
-
-# a model validator names the field it refuses first in its message, relative to its section: "field: reason"
-_FIELD_IN_MESSAGE = re.compile(
-    r"^([a-z_][a-z0-9_]*(?:\.(?:[a-z_][a-z0-9_]*|[0-9]+))*): (.*)$", re.IGNORECASE | re.DOTALL
-)
-#: pydantic type error -> what the field must be
-_EXPECTED = {
-    "float_type": "a number",
-    "int_type": "an integer",
-    "bool_type": "true or false",
-    "string_type": "a string",
-    "list_type": "an array",
-    "model_type": "a table",
-    "dict_type": "a table",
-    "model_attributes_type": "a table",
-}
-_KEY_PART_LENGTH = 40
-
-
-def _toml_type(value) -> str:
-    """The TOML name of a parsed value's type, with its article."""
-    for python_type, name in ((bool, "a boolean"), (int, "an integer"), (float, "a float"), (str, "a string")):
-        if isinstance(value, python_type):
-            return name
-    return {list: "an array", dict: "a table"}.get(type(value), "a date or time")
-
-
-def _location(location, data) -> list[str]:
-    """The path of a pydantic error location in the user's file.
-
-    A tagged union (``synchronizer`` chosen by its ``fidelity``) puts the tag into
-    the location (``synchronizer.simple.cone``); the user's file has no such
-    table, so a part that is not a key of its table but one of its string values
-    is left out.
-    """
-    parts, node = [], data
-    for part in location:
-        if isinstance(node, dict) and part in node:
-            node = node[part]
-        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
-            node = node[part]
-        elif isinstance(node, dict) and part in [value for value in node.values() if isinstance(value, str)]:
-            continue
-        else:
-            node = None
-        parts.append(one_line(str(part), _KEY_PART_LENGTH))
-    return parts
-
-
-def _field_path(parts) -> str:
-    return ".".join(parts) or "(top level)"
-
-
-def _reason(error: dict[str, Any]) -> str:
-    """What is wrong with the value of one pydantic error, in the words of a case file."""
-    kind = error.get("type", "")
-    message = error.get("msg", "invalid value").removeprefix("Value error, ").replace("Input should be", "must be", 1)
-    context = error.get("ctx", {})
-    if kind == "finite_number":
-        return "must be a finite number (not nan or inf)"
-    if kind == "too_long":
-        return f"must have at most {context.get('max_length')} items, not {context.get('actual_length')}"
-    if kind == "string_too_long":
-        return f"must have at most {context.get('max_length')} characters, not {len(error.get('input', ''))}"
-    if kind in _EXPECTED:
-        given = _toml_type(error.get("input"))
-        if kind == "float_type" and given == "an integer":
-            return "must be a number that fits a float (this integer is too large)"
-        return f"must be {_EXPECTED[kind]}, not {given}"
-    return message
-
-
-def _problem(error: dict[str, Any], data: dict[str, Any]):
-    """``(field path, pydantic error type, reason)`` of one pydantic error on ``data``."""
-    kind = error.get("type", "")
-    path = _location(error["loc"], data)
-    context = error.get("ctx", {})
-    if kind == "missing":
-        return _field_path(path), kind, "required field is missing"
-    if kind == "extra_forbidden":
-        return _field_path(path), kind, "unknown key (misspelt, or a unit suffix missing?)"
-    if kind in ("union_tag_invalid", "union_tag_not_found"):
-        path.append(str(context.get("discriminator", "")).strip("'"))
-        expected = context.get("expected_tags", "")
-        if kind == "union_tag_not_found":
-            return _field_path(path), kind, f"required field is missing (one of {one_line(expected, 60)})"
-        return _field_path(path), kind, f"must be one of {one_line(expected, 60)} (got {echo(context.get('tag'))})"
-    message = _reason(error)
-    named = _FIELD_IN_MESSAGE.match(message) if kind == "value_error" else None
-    if named is not None:
-        path += named.group(1).split(".")
-        message = named.group(2)
-    if "input" in error and not isinstance(error["input"], dict):
-        message += f" (got {echo(error['input'])})"
-    return _field_path(path), kind, message
-
-
-def _stem(key: str) -> str:
-    """A key without its unit suffix; an unknown suffix is the last ``_`` part (``half_angle_rad``)."""
-    stem, suffix = split_suffix(key)
-    return stem if suffix is not None else key.rsplit("_", 1)[0]
-
-
-def _merge_unit_mistakes(problems):
-    """Report an unknown key plus a missing key of the same stem as one wrong-unit problem."""
-    missing = [path for path, kind, _ in problems if kind == "missing"]
-    merged, consumed = [], set()
-    for path, kind, reason in problems:
-        if kind == "extra_forbidden":
-            section, _, name = path.rpartition(".")
-            twin = next(
-                (m for m in missing if m.rpartition(".")[0] == section and _stem(m.rpartition(".")[2]) == _stem(name)),
-                None,
-            )
-            if twin is not None:
-                consumed.add(twin)
-                field = twin.rpartition(".")[2]
-                merged.append(
-                    (path, f"wrong unit suffix: this field is {field} (give the value in {split_suffix(field)[1]})")
-                )
-                continue
-        merged.append((path, reason))
-    return [(path, reason) for path, reason in merged if path not in consumed]
 
 
 def _renamed_keys(data: dict[str, Any], kind: str):
@@ -196,17 +90,56 @@ def parse_case(data: dict[str, Any], source: str = "<case>") -> CaseModel:
     renamed = _renamed_keys(data, kind)
     if renamed:
         raise CaseError(source, renamed)
-    try:
-        case = SCHEMAS[kind].model_validate(data)
-    except ValidationError as error:
-        raise CaseError(source, _merge_unit_mistakes([_problem(e, data) for e in error.errors()])) from None
-    case._source = source
-    return case
+    return validated(SCHEMAS[kind], data, source)
 
 
 def read_case_data(path) -> dict[str, Any]:
-    """The TOML content of a case file; :class:`CaseError` if it cannot be read or parsed."""
-    path = Path(path)
+    """The data of a case file with its ``extends`` chain resolved; :class:`CaseError` if it cannot be read.
+
+    A file that says ``extends = "other.toml"`` (relative to itself) is the
+    other file's resolved data with the keys of ``unset`` removed and then its
+    own keys merged over it (:func:`~exu_synchro.cases.overrides.merged`:
+    tables key by key, any other value replaced whole). ``extends`` and
+    ``unset`` are not case keys: they are gone from the data returned. A chain
+    is at most :data:`MAX_EXTENDS_DEPTH` files long and must not loop.
+    """
+    return _resolved(Path(path), ())
+
+
+def _resolved(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
+    """The resolved data of ``path``, which ``chain`` (outermost first) extends through."""
+    data = _toml_data(path)
+    if "extends" not in data and "unset" not in data:
+        return data
+    source = str(path)
+    parent, unset = data.pop("extends", None), data.pop("unset", [])
+    if parent is None:
+        raise CaseError(source, [("unset", "removes inherited values: needs extends (the file to inherit from)")])
+    if not isinstance(parent, str):
+        raise CaseError(source, [("extends", f"must be a string, the path of a case file, not {toml_type(parent)}")])
+    if not isinstance(unset, list) or not all(isinstance(key, str) for key in unset):
+        raise CaseError(source, [("unset", "must be an array of dotted keys (strings)")])
+    files = (*chain, path)
+    base = path.parent / parent
+    if any(base.resolve() == earlier.resolve() for earlier in files):
+        loop = " -> ".join(file.name for file in (*files, base))
+        raise CaseError(source, [("extends", f"a cycle: {loop}")])
+    if len(files) >= MAX_EXTENDS_DEPTH:
+        raise CaseError(
+            source,
+            [("extends", f"more than {MAX_EXTENDS_DEPTH} files deep: a parameter set is a base and a few variants")],
+        )
+    if not base.is_file():
+        raise CaseError(source, [("extends", f"file not found: {echo(parent)} (looked for {base})")])
+    try:
+        inherited = without(_resolved(base, files), unset)
+    except OverrideError as error:
+        raise CaseError(source, [("unset", f"{error.field}: {error.reason} in {parent}")]) from None
+    return merged(inherited, data)
+
+
+def _toml_data(path: Path) -> dict[str, Any]:
+    """The TOML content of one file, without following ``extends``."""
     source = str(path)
     try:
         with path.open("rb") as handle:
@@ -231,20 +164,30 @@ def read_case_data(path) -> dict[str, Any]:
         raise CaseError(source, [("(syntax)", f"malformed TOML: {error}")]) from None
 
 
-def load_case(path) -> CaseModel:
-    """Read and validate a case file.
+def load_case(path, overrides: dict[str, Any] | None = None) -> CaseModel:
+    """Read and validate a case file, with dotted-key overrides applied before validation.
 
     Parameters
     ----------
     path : str or Path
-        A TOML case file.
+        A TOML case file (its ``extends`` chain resolved, :func:`read_case_data`).
+    overrides : dict, optional
+        ``{dotted key: value}`` set in the file's data before it is validated
+        (``--set``; :func:`~exu_synchro.cases.overrides.apply_overrides`).
 
     Raises
     ------
     CaseError
-        If the file cannot be read, is not valid TOML, or fails validation.
+        If the file cannot be read, is not valid TOML, an override names a whole
+        table or reaches into a value, or the data fail validation.
     """
-    return parse_case(read_case_data(path), str(Path(path)))
+    source = str(Path(path))
+    data = read_case_data(path)
+    try:
+        data = apply_overrides(data, overrides or {})
+    except OverrideError as error:
+        raise CaseError(source, [(error.field, error.reason)]) from None
+    return parse_case(data, source)
 
 
 def load_duty_cycle(path) -> DutyCycle:
@@ -256,5 +199,5 @@ def load_duty_cycle(path) -> DutyCycle:
 
 
 def case_source(case) -> str:
-    """The file a case was read from (``<case>`` when built in Python)."""
+    """The file a case was read from (``<case>`` when built in Python; `` (updated)`` appended by ``updated``)."""
     return case._source

@@ -2,7 +2,8 @@
 
 Every value of a shipped case file carries its provenance (a seed table and
 line, a textbook, or "assumed" with the reason); the report prints it beside
-the parameter and a test checks that no value lacks one.
+the parameter and a test checks that no value lacks one. Through ``extends``
+a value's provenance is the comment in the file that set it last.
 """
 
 from __future__ import annotations
@@ -10,6 +11,9 @@ from __future__ import annotations
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+
+from .loader import read_case_data
+from .overrides import leaves
 
 __all__ = ["ParameterLine", "read_provenance"]
 
@@ -24,13 +28,28 @@ class ParameterLine:
 
 
 def read_provenance(path) -> tuple[list[str], list[ParameterLine]]:
-    """The header comments and every ``key = value`` line of a TOML file with its provenance.
+    """The header comments and every value of a TOML case file with its provenance, ``extends`` followed.
 
     The provenance of a value is the comment on its line, or else the comment
-    block directly above it (the rule of ``tests/exu_synchro/cases/test_shipped_cases.py``).
-    Keys are dotted with their table (``cam.lift_mm``; arrays of tables get an
-    index, ``shift[0].count``). Multi-line values are skipped.
+    block directly above it (the rule of ``tests/exu_synchro/cases/test_shipped_cases.py``),
+    in the file of the ``extends`` chain that set the value last. Keys are dotted
+    with their table (``cam.lift_mm``; arrays of tables get an index,
+    ``shift[0].count``) and come in the order of the resolved data
+    (:func:`~exu_synchro.cases.loader.read_case_data`). Multi-line values are
+    skipped. The header is the file's own, or the one it extends when it has none.
     """
+    header, lines = _file_lines(path)
+    parent = next((line.value for line in lines if line.key == "extends"), None)
+    if not isinstance(parent, str):
+        return header, lines
+    parent_header, inherited = read_provenance(Path(path).parent / parent)
+    lines_by_key = {line.key: line for line in inherited} | {line.key: line for line in lines}
+    values = leaves(read_case_data(path))
+    return header or parent_header, [lines_by_key[key] for key in values if key in lines_by_key]
+
+
+def _file_lines(path) -> tuple[list[str], list[ParameterLine]]:
+    """The header comments and the ``key = value`` lines of one file, as it is written."""
     header: list[str] = []
     lines: list[ParameterLine] = []
     table, pending, counts = "", [], {}

@@ -7,6 +7,7 @@ Every field is required: the defaults live in
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import Field, model_validator
@@ -32,7 +33,11 @@ from .limits import (
 )
 from .sections import Blocker, Clearances, Cone, Detent, Oil, RingBody, Simulation
 
-__all__ = ["SynchronizerCase", "ShiftForceTable"]
+__all__ = ["SynchronizerCase", "ShiftForceTable", "DrivelineVibration", "MIN_STEPS_PER_VIBRATION_PERIOD"]
+
+#: Exudyn's fixed step must resolve the vibration. Measured (2026-12-18, generic synchronizer, 20 rpm at
+#: 100 Hz): 20 steps per period put the synchronization time 1.7e-5 s (9e-5 relative) from 1000 steps
+MIN_STEPS_PER_VIBRATION_PERIOD = 20
 
 
 class Control(CaseModel):
@@ -69,6 +74,32 @@ class EngagingTeeth(CaseModel):
     chamfer_length_mm: TravelMm
     flank: Literal["post_synchronization", "desynchronization"]
     engagement_travel_mm: TravelMm
+
+
+class DrivelineVibration(CaseModel):
+    """Driveline vibration on the output shaft: ``omega_s(t) = omega_s0 + A sin(2 pi f t + phase)``.
+
+    The sleeve turns with the output shaft (its rotation is prescribed), so the
+    vibration is part of the prescribed motion (seed 000, s.5.3).
+    """
+
+    amplitude_rpm: bounded(
+        0.0, 500.0, "rpm", "driveline torsional oscillations at the gearbox output are tens of rpm; 0 is none"
+    )
+    frequency_Hz: bounded(
+        0.0, 1000.0, "Hz", "driveline shuffle is 2-10 Hz, engine orders and rattle reach hundreds of Hz", low_open=True
+    )
+    phase_rad: bounded(0.0, 2.0 * math.pi, "rad", "a phase angle lies in [0, 2 pi)", high_open=True)
+
+    @property
+    def frequency(self) -> float:
+        """Frequency f [Hz] (SI already)."""
+        return self.frequency_Hz
+
+    @property
+    def angular_frequency(self) -> float:
+        """2 pi f [rad/s]."""
+        return 2.0 * math.pi * self.frequency_Hz
 
 
 #: a time of the shift-force table [ms]
@@ -110,6 +141,38 @@ class SynchronizerCase(CaseModel):
     oil: Oil
     shift_force: ShiftForceTable
     simulation: Simulation
+    driveline_vibration: DrivelineVibration | None = None
+
+    @model_validator(mode="after")
+    def _vibration_runs(self):
+        """A vibration must keep the slip's sign before the cone acts, and the step must resolve it.
+
+        The phase machine indexes the ring and loads the blocker on one side, ``d =
+        sign(omega_s0 - omega_g0)``. An amplitude at least the initial speed difference would
+        reverse the slip before the cone engages (the ring would index to the other side
+        and back every period), which is outside the model; a smaller amplitude can reverse
+        the slip only once the cone has reduced it, and the cone then locks when the slip
+        crosses the synchronized band (docs/driveline_vibration.md).
+        """
+        vibration = self.driveline_vibration
+        if vibration is None:
+            return self
+        difference_rpm = abs(self.sleeve.speed_rpm - self.gear.speed_rpm)
+        if vibration.amplitude_rpm >= difference_rpm:
+            raise ValueError(
+                f"driveline_vibration.amplitude_rpm: {vibration.amplitude_rpm:g} rpm is not below the initial speed "
+                f"difference |sleeve - gear| = {difference_rpm:g} rpm: the slip would reverse before the cone "
+                "engages, so the ring has no index side (the model indexes on one side)"
+            )
+        steps_per_period = 1.0 / (vibration.frequency * self.simulation.step_size)
+        if steps_per_period < MIN_STEPS_PER_VIBRATION_PERIOD:
+            largest_step_ms = 1e3 / (MIN_STEPS_PER_VIBRATION_PERIOD * vibration.frequency)
+            raise ValueError(
+                f"driveline_vibration.frequency_Hz: {vibration.frequency:g} Hz gives {steps_per_period:.3g} steps "
+                f"of simulation.step_size_ms per period, fewer than {MIN_STEPS_PER_VIBRATION_PERIOD}: the step "
+                f"cannot resolve it; use step_size_ms <= {largest_step_ms:.3g}"
+            )
+        return self
 
     @model_validator(mode="after")
     def _can_synchronize(self):
@@ -125,6 +188,11 @@ class SynchronizerCase(CaseModel):
         """
         if self.gear.speed_rpm == self.sleeve.speed_rpm:
             raise ValueError("gear.speed_rpm: equals sleeve.speed_rpm: nothing to synchronize")
+        if abs(self.gear.speed_rpm - self.sleeve.speed_rpm) <= self.cone.synchronized_speed_rpm:
+            # phase 2 watches the slip fall into the band, not being in it (it is re-entered at zero slip)
+            raise ValueError(
+                "gear.speed_rpm: within cone.synchronized_speed_rpm of sleeve.speed_rpm: already synchronized"
+            )
         self.cone.warn_if_wedging("cone")
         if self.control.problem == "C":
             return self

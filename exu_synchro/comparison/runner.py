@@ -35,7 +35,7 @@ from ..simulation import simulate
 from ..solvers import SimulationError
 from .store import RunStore
 
-__all__ = ["RunOutcome", "RunTask", "run_tasks", "run_with_followers", "internal_error"]
+__all__ = ["RunOutcome", "RunTask", "run_task", "run_tasks", "run_with_followers", "internal_error"]
 
 
 @dataclass
@@ -86,7 +86,7 @@ class RunTask:
     store: RunStore | None = None
 
 
-def _run_task(task: RunTask) -> RunOutcome:
+def run_task(task: RunTask) -> RunOutcome:
     """Worker: validate and simulate one case; never raises (the outcome says what happened)."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -199,7 +199,7 @@ def run_with_followers(
         if jobs == 1:
             while queue:
                 task, slot = queue.popleft()
-                queue.extend(settle(task, slot, _run_task(task)))
+                queue.extend(settle(task, slot, run_task(task)))
         else:
             _run_in_processes(queue, jobs, settle)
     finally:
@@ -223,7 +223,7 @@ def _worker(task: RunTask, sender) -> None:
     """A worker process: run one task and send its outcome. The parent stops it; SIGINT is left to the parent."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    outcome = _run_task(task)
+    outcome = run_task(task)
     with contextlib.suppress(BrokenPipeError, ConnectionResetError):  # the parent is gone: nobody to tell
         sender.send(outcome)
     sender.close()

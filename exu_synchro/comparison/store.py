@@ -25,7 +25,15 @@ import cam_fem
 
 from ..report.files import atomic_write
 
-__all__ = ["RunStore", "fingerprint", "SUMMARY_FILE", "TIMESERIES_FILE", "RESULT_FILE", "FINGERPRINT_FILE"]
+__all__ = [
+    "RunStore",
+    "fingerprint",
+    "program_versions",
+    "SUMMARY_FILE",
+    "TIMESERIES_FILE",
+    "RESULT_FILE",
+    "FINGERPRINT_FILE",
+]
 
 SUMMARY_FILE = "summary.json"
 TIMESERIES_FILE = "timeseries.csv"
@@ -35,7 +43,7 @@ PACKAGES = ("exu-synchro", "exudyn", "numpy", "scipy")
 
 
 @functools.cache
-def _program() -> dict[str, str]:
+def program_versions() -> dict[str, str]:
     """Versions of the program and of what computes with it, and a digest of the source."""
     digest = hashlib.sha256()
     for root in (Path(__file__).resolve().parents[1], Path(cam_fem.__file__).resolve().parent):
@@ -47,7 +55,7 @@ def _program() -> dict[str, str]:
 
 def fingerprint(case_data: dict, integrator: str) -> str:
     """SHA-256 of what a run's outcome depends on: the case data, the integrator, the program."""
-    content = {"case": case_data, "integrator": integrator, "program": _program()}
+    content = {"case": case_data, "integrator": integrator, "program": program_versions()}
     text = json.dumps(content, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(text.encode("utf-8", "surrogatepass")).hexdigest()
 
@@ -93,6 +101,6 @@ class RunStore:
         with atomic_write(self.folder / RESULT_FILE, "wb") as handle:
             pickle.dump({"result": result, "warnings": list(warnings)}, handle, protocol=pickle.HIGHEST_PROTOCOL)
         with atomic_write(self.folder / FINGERPRINT_FILE, "w") as handle:
-            handle.write(json.dumps({"fingerprint": self.fingerprint, **_program()}, indent=2) + "\n")
+            handle.write(json.dumps({"fingerprint": self.fingerprint, **program_versions()}, indent=2) + "\n")
         result.save_summary(self.folder / SUMMARY_FILE)
         return self.files

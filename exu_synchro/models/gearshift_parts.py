@@ -90,7 +90,9 @@ class GearshiftParts:
             engaged,
         )
         law = pin_case.foundation
-        self.law = motion_laws.by_name(case.cam.motion_law, case.cam.lift, case.cam.rise_angle)
+        self.law = motion_laws.by_name(
+            case.cam.motion_law, case.cam.lift, case.cam.rise_angle, case.cam.law_coefficients
+        )
         #: the flanks run as compiled guide contacts (linear law, a cam turning at constant speed, a groove
         #: without a velocity step at the start); else they are a Python force
         self.compiled_flanks = law == "linear" and case.cam.drive == "constant_speed" and self.law.continuity >= 1

@@ -86,7 +86,8 @@ PHASE_TABLE = (
         "synchronized, blocker still loaded",
         "as 2 + phi_r - phi_s = const (cone sticks)",
         "shift force; splash",
-        "T_index >= |T_cone| (the index torque turns the ring back) -> 3a",
+        "T_index >= |T_cone| (the index torque turns the ring back) -> 3a; "
+        "|T_cone| > mu R F/sin(alpha) (cone slips again): ahead (d T_cone > 0) -> 2, back -> 3a",
         "3.24",
     ),
     (
@@ -102,7 +103,7 @@ PHASE_TABLE = (
         "ring through the blocker, cone stuck",
         "3a + phi_r - phi_s = const",
         "splash",
-        "travel C since the start of 3 -> 3c",
+        "travel C since the first start of 3a -> 3c; |T_cone| > mu R F/sin(alpha) (cone slips again) -> 3a",
         "3.32-3.33, A.1.31-A.1.33",
     ),
     (
@@ -256,6 +257,34 @@ def seed000_phase_machine(
     def travel_past_blocker(state):
         return state.q[xs] - marks.x_s_at_3 - clearance_c
 
+    def slips_again(ahead, back):
+        """Ends of a stuck-cone phase when the cone cannot carry the torque the stick needs.
+
+        A driveline vibration shakes the ring (and through the spline or the
+        blocker the gear) with the sleeve: the stick torque on the ring,
+        ``T_stick = (J_r + J_g) omega_s' +`` drag, can exceed the cone's
+        ``mu R F / sin(alpha)``. The ring then lags and the cone slips with the
+        sign of ``T_stick``: in the direction d (``ahead``) it presses the ring on
+        the blocker again, against d (``back``) it turns the ring off its index
+        position and opens the blocker. Problem C prescribes the slip of phase 2
+        as a ramp to zero and cannot slip ahead again: a failure there.
+        """
+
+        def excess(sign):
+            return lambda s: sign * direction * s.multipliers["cone_stick"] - cone_torque_capacity(s)
+
+        if problem == "C" and ahead == "2":
+            slipping_ahead = Event(
+                "cone slips again",
+                excess(1.0),
+                None,
+                failure="the synchronized cone slips again (its torque cannot shake the ring and gear with the "
+                "sleeve's driveline vibration); problem C prescribes the slip and cannot follow: use problem B",
+            )
+        else:
+            slipping_ahead = Event("cone slips again", excess(1.0), ahead)
+        return slipping_ahead, Event("cone slips back", excess(-1.0), back)
+
     events = {
         "1a": (
             Event("ring indexed", lambda s: direction * (s.q[phir] - s.q[phig]) - laws.theta_ag, "1b"),
@@ -273,7 +302,8 @@ def seed000_phase_machine(
         "1e": (Event("cone closed", lambda s: -gap(s), "1f"),),
         "1f": (Event("detent overcome", lambda s: cone_normal_force(s) - release_force, "2"),),
         "2": (
-            Event("synchronized", lambda s: tolerance - slip(s), "2s"),
+            # not checked at entry: phase 2 is entered again at zero slip when the stuck cone slips ahead again
+            Event("synchronized", lambda s: tolerance - slip(s), "2s", check_at_entry=False),
             Event(
                 "blocker released before synchronization",
                 lambda s: laws.index_torque(cone_normal_force(s)) - cone_torque_capacity(s),
@@ -286,21 +316,31 @@ def seed000_phase_machine(
                 lambda s: laws.index_torque(cone_normal_force(s)) - abs(s.multipliers["cone_stick"]),
                 "3a",
             ),
+            *slips_again(ahead="2", back="3a"),
         ),
         "3a": (
             Event("resynchronized", lambda s: tolerance - slip(s), "3b", check_at_entry=False),
+            # a cone that slipped back (against d) resynchronizes from the other side of the band
+            Event("resynchronized", lambda s: tolerance + slip(s), "3b", check_at_entry=False),
             Event(
                 "clearance C closed before resynchronization (unsynchronized engagement)",
                 travel_past_blocker,
                 after_blocker,
             ),
         ),
-        "3b": (Event("clearance C closed", travel_past_blocker, after_blocker),),
+        "3b": (Event("clearance C closed", travel_past_blocker, after_blocker), *slips_again(ahead="3a", back="3a")),
     }
-    entry_hooks = {
-        "2": mark("slip_at_2", lambda s: s.v[phis] - s.v[phir]),
-        "3a": mark("x_s_at_3", lambda s: s.q[xs]),
-    }
+
+    def enter_2(state):
+        marks.slip_at_2 = state.v[phis] - state.v[phir]
+        marks.x_s_at_3 = None  # 3a follows 2: its blocker travel is yet to start
+
+    def enter_3a(state):
+        # the blocker travel counts from the first entry of 3a (a cone slipping again in 3b re-enters it)
+        if marks.x_s_at_3 is None:
+            marks.x_s_at_3 = state.q[xs]
+
+    entry_hooks = {"2": enter_2, "3a": enter_3a}
     if after_blocker == "3c":
         flank_sign = 1.0 if case.engaging_teeth.flank == "post_synchronization" else -1.0
         engaging_ratio = math.tan(case.engaging_teeth.chamfer_angle) / case.engaging_teeth.mean_radius

@@ -14,10 +14,14 @@ The phases are those of seed 000's phase machine
 stated); this module adds the control problem: A, the shift force and the
 sleeve speed given; B, the sleeve motion prescribed in phases 1, 3 and 4 and
 the force in 2; C, as B with the slip prescribed to fall linearly to zero in
-phase 2 (the force is then an output).
+phase 2 (the force is then an output). An optional driveline vibration is
+superposed on the prescribed sleeve speed in every phase
+(:func:`sleeve_rotation_target`, docs/driveline_vibration.md).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -26,7 +30,39 @@ from .phase_machine import PHASE_TABLE, SEQUENCE, seed000_phase_machine
 from .phases import Constraint, OutputSeries, Phase, PhaseModel, constant_rate, once_per_history
 from .synchronizer_laws import COORDINATES, PHIG, PHIR, PHIS, XR, XS, SynchronizerLaws
 
-__all__ = ["build_synchronizer_model", "synchronizer_outputs"]
+__all__ = ["build_synchronizer_model", "synchronizer_outputs", "sleeve_rotation_target", "sleeve_speed_at"]
+
+
+def sleeve_speed_at(case, t: float) -> float:
+    """Prescribed sleeve (output shaft) speed [rad/s]: ``omega_s0 + A sin(2 pi f t + phase)``."""
+    vibration = case.driveline_vibration
+    if vibration is None:
+        return case.sleeve.speed
+    return case.sleeve.speed + vibration.amplitude * math.sin(vibration.angular_frequency * t + vibration.phase)
+
+
+def sleeve_rotation_target(case):
+    """Target of the ``sleeve_rotation`` constraint: the sleeve angle of the prescribed speed.
+
+    Without a vibration, the constant speed of seed 000 (``constant_rate``). With
+    one, the integral of ``omega_s0 + A sin(W t + phase)`` from the activation time
+    ``t_a``: ``phi_a + omega_s0 (t - t_a) + A/W (cos(W t_a + phase) - cos(W t + phase))``,
+    its rate the speed and its acceleration ``A W cos(W t + phase)``. The vibration
+    runs on the absolute time, so a constraint activated at any time continues it.
+    """
+    vibration = case.driveline_vibration
+    if vibration is None:
+        return constant_rate(case.sleeve.speed)
+    mean_speed, amplitude = case.sleeve.speed, vibration.amplitude
+    omega, phase = vibration.angular_frequency, vibration.phase
+
+    def target(t, t_activation, value_at_activation):
+        angle = omega * t + phase
+        swing = amplitude / omega * (math.cos(omega * t_activation + phase) - math.cos(angle))
+        value = value_at_activation + mean_speed * (t - t_activation) + swing
+        return value, mean_speed + amplitude * math.sin(angle), amplitude * omega * math.cos(angle)
+
+    return target
 
 
 def _sleeve_prescribed(phase: str, problem: str) -> bool:
@@ -59,6 +95,13 @@ def build_synchronizer_model(case) -> PhaseModel:
         return value, rate, acceleration
 
     constraints = dict(machine.constraints)
+    if case.driveline_vibration is not None:
+        constraints["sleeve_rotation"] = Constraint(
+            "sleeve_rotation",
+            machine.constraints["sleeve_rotation"].row,
+            sleeve_rotation_target(case),
+            "phi_s follows omega_s0 + A sin(2 pi f t + phase) (output shaft with driveline vibration)",
+        )
     constraints["sleeve_axial"] = Constraint(
         "sleeve_axial",
         [1, 0, 0, 0, 0],
@@ -116,7 +159,7 @@ def build_synchronizer_model(case) -> PhaseModel:
         return laws.powers(phase, t, q, v, problem)
 
     mass = np.diag([case.sleeve.mass, case.sleeve.inertia, case.ring.mass, case.ring.inertia, case.gear.inertia])
-    initial_velocities = np.array([0.0, case.sleeve.speed, 0.0, case.ring.initial_speed, case.gear.speed])
+    initial_velocities = np.array([0.0, sleeve_speed_at(case, 0.0), 0.0, case.ring.initial_speed, case.gear.speed])
     return PhaseModel(
         coordinate_names=COORDINATES,
         mass_matrix=mass,

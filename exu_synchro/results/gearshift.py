@@ -74,12 +74,15 @@ def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:
     synchronization = next(p for p in phases if p.name == "II")
     metrics = {
         "profile": case.cam.motion_law,
+        "law_coefficients": list(case.cam.law_coefficients or ()),
         "synchronizer_fidelity": case.synchronizer.fidelity,
         "shift": f"{case.gearbox.from_gear}->{case.gearbox.to_gear}",
         "speed_difference": model.value("speed_difference"),
         "reflected_inertia": model.value("reflected_inertia"),
         "synchronization_time": float(synchronization.end),
         "shift_time": float(phases[-1].end),
+        # how much of the rise the shift used: the meshing must complete within it
+        "rise_fraction_at_shift_end": float(series["cam_angle"][-1] / case.cam.rise_angle),
         "phase_durations_ms": {p.name: (p.end - p.start) * 1e3 for p in phases},
         "engine_phases": [
             {
@@ -99,12 +102,15 @@ def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:
         "pin_node_peak_loads": node_loads.max(axis=0),
         "wear_pin": wear.normalised(pin_wear),
         "wear_pin_uniformity": wear.uniformity_index(pin_wear)[0],
+        "wear_groove_uniformity": shift_wear.measures()["groove_uniformity_index"],
         "wear_groove": {"theta_deg": np.degrees(wear_result.groove_theta), "wear": wear.normalised(wear_result.groove)},
         "wear_total": float(pin_wear.sum()),
         "impacts": [
             {"time": float(s["time"]), "relative_speed": float(s["relative_speed"]), "flank": s["flank"]}
             for s in strikes
         ],
+        "strike_count": len(strikes),
+        "peak_strike_speed": max((abs(float(s["relative_speed"])) for s in strikes), default=0.0),
         "friction_work": float(-works.get("cone", 0.0)),
         "cam_work": trapezoid_integral(contact * series["groove_speed"], t),
         "impulsive_loss": float(history.impulsive_energy_loss),

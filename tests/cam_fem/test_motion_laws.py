@@ -173,6 +173,18 @@ def test_by_name_and_validation():
         ml.cycloidal(H, 0.0)
 
 
+def test_by_name_takes_coefficients_for_a_family_only():
+    law = ml.by_name("polynomial_family", H, BETA, [0.0, 3.89])
+    assert isinstance(law, ml.PolynomialFamily) and law.coefficients == (0.0, 3.89)
+    assert ml.FAMILY_NAMES == ("polynomial_family",) and "polynomial_family" not in ml.LAW_NAMES
+    with pytest.raises(ValueError, match="needs its coefficients"):
+        ml.by_name("polynomial_family", H, BETA)
+    with pytest.raises(ValueError, match="'cycloidal' takes no coefficients"):
+        ml.by_name("cycloidal", H, BETA, [0.0])
+    with pytest.raises(ValueError, match="polynomial_family"):
+        ml.by_name("parabolic", H, BETA)
+
+
 def test_time_derivatives_scale_with_cam_speed():
     law = ml.polynomial_345(H, BETA)
     omega = 30.0

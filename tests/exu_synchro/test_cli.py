@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from exu_synchro.cases import parse_case, read_case_data
+from exu_synchro.cases import apply_overrides, parse_case, read_case_data
 from exu_synchro.cli import main
 from exu_synchro.report.files import LOCK_FILE
 from exu_synchro.report.outputs import REPORT_FILE
@@ -35,14 +35,16 @@ def _force_names(monkeypatch, names: dict[str, str]):
 
     for where in ("exu_synchro.comparison.comparison.parse_case", "exu_synchro.comparison.runner.parse_case"):
         monkeypatch.setattr(where, forced)
-    monkeypatch.setattr("exu_synchro.cli.load_case", lambda path: forced(read_case_data(path), str(path)))
+    monkeypatch.setattr(
+        "exu_synchro.cli.load_case",
+        lambda path, overrides: forced(apply_overrides(read_case_data(path), overrides), str(path)),
+    )
 
 
 def _case_file(folder: Path, template: Path, name: str) -> Path:
-    text = template.read_text()
-    stem = read_case_data(template)["name"]
+    """A case file named ``name`` that is ``template`` under another name (it extends the template)."""
     path = folder / f"{name}.toml"
-    path.write_text(text.replace(f'name = "{stem}"', f'name = "{name}"', 1))
+    path.write_text(f"extends = {json.dumps(str(template))}\nname = {json.dumps(name)}\n")
     return path
 
 
@@ -205,3 +207,45 @@ def test_compare_without_figures_writes_a_report_that_says_so(tmp_path, capsys):
     page = (out / REPORT_FILE).read_text()
     assert "Figures skipped" in page and "data:image/png" not in page
     assert 'id="verdict"' in page and 'id="timeline"' in page
+
+
+def test_set_changes_the_case_that_runs(tmp_path, monkeypatch, capsys):
+    import exu_synchro.simulation
+
+    ran, simulate = [], exu_synchro.simulation.simulate
+    monkeypatch.setattr(
+        exu_synchro.simulation, "simulate", lambda case, integrator: ran.append(case) or simulate(case, integrator)
+    )
+    changes = ["--set", "gear.speed_rpm=650", "--set", "control.problem=A", "--set", "cone.half_angle_deg=6.5"]
+    assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "out"), "--no-figures", *changes]) == 0
+    (case,) = ran
+    assert (case.gear.speed_rpm, case.control.problem, case.cone.half_angle_deg) == (650, "A", 6.5)
+    assert case.sleeve.speed_rpm == read_case_data(SYNCHRONIZER)["sleeve"]["speed_rpm"]  # the rest as in the file
+    assert "with gear.speed_rpm = 650, control.problem = 'A', cone.half_angle_deg = 6.5" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "change, reason",
+    [
+        ("cam.speed_rad_s=3", "cam.speed_rad_s: wrong unit suffix: this field is speed_rpm (give the value in rpm)"),
+        ("cam.sped_rpm=3", "cam.sped_rpm: unknown key"),
+        ("cam.speed_rpm.x=3", "cam.speed_rpm.x: cam.speed_rpm is a value, not a table"),
+        ("cam=3", "cam: names a whole table"),
+        ("cam.speed_rpm=true", "cam.speed_rpm: must be a number, not a boolean"),
+        ("cam.speed_rpm=fast", "cam.speed_rpm: must be a number, not a string"),
+        ("cam.speed_rpm=1e6", "cam.speed_rpm: must be within"),
+    ],
+)
+def test_a_bad_set_exits_2_naming_the_file_and_the_key(change, reason, tmp_path, capsys):
+    assert main(["run", str(CYCLOIDAL), "--set", change, "--out", str(tmp_path / "out")]) == 2
+    errors = capsys.readouterr().err.splitlines()
+    assert errors == [errors[0]] and errors[0].startswith(f"error: {CYCLOIDAL}: {reason}"), errors
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("change", ["cam.speed_rpm", "=3", "cam.speed_rpm=", 'cam.motion_law="cycloidal', "a=1\nb=2"])
+def test_a_set_that_is_not_key_value_exits_2(change, capsys):
+    with pytest.raises(SystemExit) as stopped:
+        main(["run", str(CYCLOIDAL), "--set", change])
+    assert stopped.value.code == 2
+    assert "argument --set:" in capsys.readouterr().err

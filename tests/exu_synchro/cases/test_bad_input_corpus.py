@@ -2,12 +2,14 @@
 
 Every entry names the shipped case it mutates, the mutation, the field the refusal must name
 (its dotted path from the top of the file, as the user wrote it) and a fragment of the reason.
-The run is ``exu-synchro run case.toml`` from the file's folder, so every line of the refusal
-is ``error: case.toml: <field>: <reason>`` and can be checked whole: one line, no control
-character, under 300 characters, whatever the mutation put into the file.
+The run is ``exu-synchro run case.toml`` from the file's folder (a copy of the shipped cases, which
+a variant extends), so every line of the refusal is ``error: case.toml: <field>: <reason>`` and can
+be checked whole: one line, no control character, under 300 characters, whatever the mutation put
+into the file. A value a variant inherits is changed by setting it in the variant, as a user would.
 """
 
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -197,7 +199,7 @@ CORPUS = {
     ),
     "wedging_detailed_gearshift": (
         DETAILED,
-        replace("friction_coefficient = 0.1 ", "friction_coefficient = 0.15 "),
+        replace("[synchronizer.cone]\n", "[synchronizer.cone]\nfriction_coefficient = 0.15  # wedges\n"),
         "synchronizer.cone.friction_coefficient",
         "wedges",
     ),
@@ -218,9 +220,8 @@ CORPUS = {
     "never_synchronizes_detailed_downshift": (
         DETAILED,
         lambda text: (
-            text.replace("from_gear = 2 ", "from_gear = 3 ", 1)
-            .replace("to_gear = 3 ", "to_gear = 2 ", 1)
-            .replace("regularization_speed_rpm = 1.0", "regularization_speed_rpm = 10.0")
+            text.replace("[synchronizer.cone]\n", "[synchronizer.cone]\nregularization_speed_rpm = 10.0\n")
+            + "\n[gearbox]\nfrom_gear = 3\nto_gear = 2\n"
         ),
         "synchronizer.cone.regularization_speed_rpm",
         "stalls at a slip of",
@@ -312,12 +313,45 @@ CORPUS = {
         "synchronizer.fidelity",
         "must be one of 'simple', 'detailed' (got 'medium')",
     ),
+    # -- parameter sets (extends) ------------------------------------------------------------------
+    "extends_itself": (
+        SIMPLE,
+        lambda text: 'extends = "case.toml"\n' + text,
+        "extends",
+        "a cycle: case.toml -> case.toml",
+    ),
+    "extends_a_missing_file": (
+        DETAILED,
+        replace('extends = "robotized_2to3_cycloidal.toml"', 'extends = "robotized_9to3.toml"'),
+        "extends",
+        "file not found: 'robotized_9to3.toml'",
+    ),
+    "extends_not_a_string": (
+        MOTOR,
+        replace('extends = "robotized_2to3_cycloidal.toml"', "extends = 3"),
+        "extends",
+        "must be a string, the path of a case file, not an integer",
+    ),
+    "unset_a_value_the_base_lacks": (
+        MOTOR,
+        replace('unset = ["cam.speed_rpm"]', 'unset = ["cam.speed_rad_s"]'),
+        "unset",
+        "cam.speed_rad_s: not set, nothing to remove in robotized_2to3_cycloidal.toml",
+    ),
+    "unset_without_extends": (
+        SIMPLE,
+        lambda text: 'unset = ["cam.speed_rpm"]\n' + text,
+        "unset",
+        "needs extends",
+    ),
 }
 
 
 @pytest.mark.parametrize("label", sorted(CORPUS))
 def test_bad_case_is_refused_in_one_line_naming_its_field(label, tmp_path, monkeypatch, capsys):
     case, mutate, field, reason = CORPUS[label]
+    for shipped in CASES.glob("*.toml"):
+        shutil.copy(shipped, tmp_path)
     (tmp_path / "case.toml").write_text(mutate((CASES / f"{case}.toml").read_text()), encoding="utf-8")
     monkeypatch.chdir(tmp_path)
     status = main(["run", "case.toml", "--out", "out"])

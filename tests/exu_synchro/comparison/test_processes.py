@@ -36,11 +36,9 @@ pytestmark = pytest.mark.skipif(not Path("/proc/self/environ").exists(), reason=
 def _slow_cases(folder: Path) -> list[Path]:
     paths = []
     for template, name in ((SYNCHRONIZER, "slow_b_problem"), (FORCE_CONTROL, "slow_a_problem")):
-        text = template.read_text().replace(f'name = "{read_case_data(template)["name"]}"', f'name = "{name}"', 1)
-        slow = text.replace("step_size_ms = 0.1 ", "step_size_ms = 0.02 ", 1)
-        assert slow != text
+        assert read_case_data(template)["simulation"]["step_size_ms"] > 0.02
         path = folder / f"{name}.toml"
-        path.write_text(slow)
+        path.write_text(f'extends = {json.dumps(str(template))}\nname = "{name}"\n[simulation]\nstep_size_ms = 0.02\n')
         paths.append(path)
     return paths
 

@@ -6,6 +6,7 @@ synchronization time 0.5 %, peak pin force 2 %, same phases and strikes, and the
 drive the lowest cam speed during synchronization 0.5 %).
 """
 
+import shutil
 import warnings
 from pathlib import Path
 
@@ -152,6 +153,13 @@ def test_motor_drive_with_the_detailed_synchronizer(case_data, run_case):
     assert m["cam_speed_min_in_synchronization"] < 0.9 * m["cam_speed_at_ring_contact"]
 
 
+def _beside_its_base(path, text):
+    """``text`` written to ``path`` beside a copy of the case the motor case extends."""
+    shutil.copy(CASES / "robotized_2to3_cycloidal.toml", path.parent)
+    path.write_text(text)
+    return path
+
+
 def test_weak_motor_stalls_with_exit_1(tmp_path, capsys):
     """A motor whose stall torque (3 N m) is below the groove load torque (6.6 N m peak) stalls in II."""
     text = (CASES / f"{MOTOR}.toml").read_text()
@@ -161,8 +169,7 @@ def test_weak_motor_stalls_with_exit_1(tmp_path, capsys):
     ):
         assert old in text
         text = text.replace(old, new)
-    path = tmp_path / "weak_motor.toml"
-    path.write_text(text)
+    path = _beside_its_base(tmp_path / "weak_motor.toml", text)
     assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 1
     error = capsys.readouterr().err
     assert "phase II at t = 72.4" in error and "the cam stalled" in error and "stall torque of 3 N m" in error
@@ -200,8 +207,7 @@ def test_bad_motor_input_exits_2_with_file_field_reason(label, tmp_path, capsys)
     (old, new), field, reason = BAD_MOTOR_INPUT[label]
     text = (CASES / f"{MOTOR}.toml").read_text()
     assert old in text
-    path = tmp_path / f"{label}.toml"
-    path.write_text(text.replace(old, new, 1))
+    path = _beside_its_base(tmp_path / f"{label}.toml", text.replace(old, new, 1))
     assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
     errors = [line for line in capsys.readouterr().err.splitlines() if line.startswith("error:")]
     assert len(errors) == 1, errors

@@ -1,6 +1,7 @@
 """The robotized shift with the detailed (seed-000) synchronizer pressed by the fork."""
 
 import math
+import shutil
 import warnings
 from pathlib import Path
 
@@ -164,13 +165,15 @@ def test_detailed_model_has_the_synchronizer_coordinates(case_data):
 
 
 def _write(tmp_path, text, name="bad.toml"):
+    """``text`` as a case file beside a copy of the case it extends."""
+    shutil.copy(CASES / "robotized_2to3_cycloidal.toml", tmp_path)
     path = tmp_path / name
     path.write_text(text)
     return path
 
 
 def test_gap_to_teeth_is_refused_with_the_detailed_synchronizer(tmp_path, capsys):
-    text = (CASES / f"{DETAILED}.toml").read_text().replace("[dog_teeth]\n", "[dog_teeth]\ngap_to_teeth_mm = 1.0\n")
+    text = (CASES / f"{DETAILED}.toml").read_text() + "\n[dog_teeth]\ngap_to_teeth_mm = 1.0\n"
     path = _write(tmp_path, text)
     assert main(["run", str(path)]) == 2
     error = capsys.readouterr().err
@@ -191,7 +194,9 @@ def test_a_blocker_that_cannot_block_is_refused(tmp_path, capsys):
 
 def test_a_wedging_cone_is_refused(tmp_path, capsys):
     text = (
-        (CASES / f"{DETAILED}.toml").read_text().replace("friction_coefficient = 0.1 ", "friction_coefficient = 0.15 ")
+        (CASES / f"{DETAILED}.toml")
+        .read_text()
+        .replace("[synchronizer.cone]\n", "[synchronizer.cone]\nfriction_coefficient = 0.15\n")
     )
     path = _write(tmp_path, text)
     assert main(["run", str(path)]) == 2
@@ -202,7 +207,7 @@ def test_synchronization_that_cannot_finish_names_the_seed000_phase(tmp_path, ca
     text = (
         (CASES / f"{DETAILED}.toml")
         .read_text()
-        .replace("friction_coefficient = 0.1 ", "friction_coefficient = 0.02 ")
+        .replace("[synchronizer.cone]\n", "[synchronizer.cone]\nfriction_coefficient = 0.02\n")
         .replace("chamfer_mean_radius_m = 0.04 ", "chamfer_mean_radius_m = 0.01 ")
     )
     path = _write(tmp_path, text)

@@ -1,7 +1,6 @@
 """The robotized gear shift (seed 003): two integrators, energy, mesh, rebound law, failures, trends."""
 
 import math
-import tomllib
 import warnings
 from pathlib import Path
 
@@ -9,7 +8,7 @@ import numpy as np
 import pytest
 
 from exu_synchro import simulate
-from exu_synchro.cases import parse_case
+from exu_synchro.cases import parse_case, read_case_data
 from exu_synchro.cli import main
 from exu_synchro.solvers import SolverSettings
 
@@ -19,8 +18,7 @@ PAIR = ["robotized_2to3_cycloidal", "robotized_2to3_constant_speed"]
 
 
 def data(name):
-    with (CASES / f"{name}.toml").open("rb") as handle:
-        return tomllib.load(handle)
+    return read_case_data(CASES / f"{name}.toml")
 
 
 def run(case_data, integrator="exudyn", **options):

@@ -7,7 +7,6 @@ F / (m_x + m_y) and the tie carries lambda = -F m_y / (m_x + m_y) along its row
 [1, -1].
 """
 
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +14,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from exu_synchro import simulate
-from exu_synchro.cases import parse_case
+from exu_synchro.cases import parse_case, read_case_data
 from exu_synchro.models.phases import Constraint, Event, Phase, PhaseModel
 from exu_synchro.solvers import SimulationError, integrate
 from exu_synchro.solvers.radau import _past_the_crossing
@@ -190,7 +189,7 @@ def test_radau_resumes_a_re_entered_phase_past_the_crossing():
 
 def _kelvin_voigt_runs(case_name):
     path = Path(__file__).parents[3] / "cases" / f"{case_name}.toml"
-    data = tomllib.loads(path.read_text())
+    data = read_case_data(path)
     data["dog_teeth"]["contact"] = "kelvin_voigt"
     case = parse_case(data)
     return simulate(case, "exudyn").metrics, simulate(case, "radau").metrics

@@ -1,0 +1,201 @@
+"""What a study evaluates at a design point: a case simulated with the point's values, or a test function.
+
+An evaluator is a picklable callable ``points -> rows`` that never raises: a
+run that fails is a row with its status and message. It is shipped once to
+every Dask worker and called with a batch of points.
+
+A row is a flat dictionary: ``run_id``, ``status`` (``ok``, ``bad input``,
+``failed``), ``error``, ``wall_time_s``, ``case_sha256``, ``warnings``, the
+program that ran it (``exu_synchro_version``, ``exudyn_version``,
+``program_sha256``: the digest of the source, so rows from a cluster with
+another install show it), the point's inputs by their dotted keys, and every
+summary metric of the run (nested tables flattened to dotted names, lists as
+JSON text).
+
+The run id is the fingerprint of what the outcome depends on (case data,
+integrator and program for a case; the function and the inputs for a test
+function), so a point asked for twice, in one study or in two, runs once.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+from ..cases.overrides import apply_overrides, merged
+from ..comparison.store import fingerprint, program_versions
+from .benchmark_functions import FUNCTIONS
+
+__all__ = ["CaseEvaluator", "FunctionEvaluator", "flatten_metrics", "point_case_data", "program_columns"]
+
+
+def flatten_metrics(metrics: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Summary metrics as columns: nested tables to dotted names, lists as JSON, numbers as floats."""
+    flat = {}
+    for name, value in metrics.items():
+        column = f"{prefix}{name}"
+        if isinstance(value, dict):
+            flat.update(flatten_metrics(value, f"{column}."))
+        elif isinstance(value, (list, tuple)) or getattr(value, "ndim", 0) > 0:
+            flat[column] = json.dumps(value.tolist() if hasattr(value, "tolist") else value, default=_plain)
+        elif isinstance(value, bool) or value is None or isinstance(value, str):
+            flat[column] = value
+        else:
+            flat[column] = float(value)
+    return flat
+
+
+def program_columns() -> dict[str, str]:
+    """The columns that say which program made a row (computed where the run runs)."""
+    versions = program_versions()
+    return {
+        "exu_synchro_version": versions["exu-synchro"],
+        "exudyn_version": versions["exudyn"],
+        "program_sha256": versions["source_sha256"],
+    }
+
+
+def _plain(value):
+    """JSON for what ``json`` does not know (numpy scalars and arrays, records) inside a metric's list."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    return value.__dict__ if hasattr(value, "__dict__") else str(value)
+
+
+def point_case_data(base_data: dict, fixed: dict, inputs: dict) -> dict:
+    """The case data of one design point: the base case, the study's fixed keys, then the point's values.
+
+    A key ending in an index (``cam.law_coefficients.1``) sets one element of
+    an array of numbers; the array keeps its length.
+    """
+    data = merged(base_data, fixed) if fixed else base_data
+    changes, elements = {}, {}
+    for key, value in inputs.items():
+        array_key, _, index = key.rpartition(".")
+        if index.isdigit():
+            elements.setdefault(array_key, {})[int(index)] = value
+        else:
+            changes[key] = value
+    for array_key, values in elements.items():
+        array = list(_value_at(data, array_key))
+        for index, value in values.items():
+            if index >= len(array):
+                raise ValueError(f"{array_key}.{index}: the array has {len(array)} elements")
+            array[index] = value
+        changes[array_key] = array
+    return apply_overrides(data, changes)
+
+
+def _value_at(data: dict, key: str):
+    node = data
+    for part in key.split("."):
+        if not isinstance(node, dict) or part not in node:
+            raise ValueError(f"{key}: the case has no such array")
+        node = node[part]
+    if not isinstance(node, list):
+        raise ValueError(f"{key}: is not an array")
+    return node
+
+
+@dataclass(frozen=True)
+class CaseEvaluator:
+    """Simulate the base case with each point's values (a dotted key per factor).
+
+    Attributes
+    ----------
+    base_data : dict
+        The base case's data, as read (``extends`` resolved).
+    source : str
+        The base case's file (named in the rows' error messages).
+    fixed : dict
+        Keys merged into the base case for every run.
+    integrator : {"exudyn", "radau"}
+    runs_per_task : int
+        Runs handed to a worker at once (1: every finished run is stored at once).
+    """
+
+    base_data: dict
+    source: str
+    fixed: dict
+    integrator: str
+    runs_per_task: int = 1
+
+    def run_id(self, inputs: dict) -> str:
+        return fingerprint(point_case_data(self.base_data, self.fixed, inputs), self.integrator)
+
+    def __call__(self, points) -> list[dict]:
+        return [self._row(point) for point in points]
+
+    def _row(self, point) -> dict:
+        started = time.perf_counter()
+        data = None
+        try:
+            data = point_case_data(self.base_data, self.fixed, point.inputs)
+        except Exception as error:  # a key that cannot be set is a bad input of this run, not of the study
+            outcome_status, message, metrics, warnings = "bad input", f"{self.source}: {error}", {}, []
+        else:
+            from ..comparison.runner import RunTask, run_task  # the engine: only where a run runs
+
+            outcome = run_task(RunTask(self.source, self.source, data, self.integrator))
+            outcome_status, message, warnings = outcome.status, outcome.message, outcome.warnings
+            metrics = outcome.result.metrics if outcome.ok else {}
+        row = {
+            "run_id": point.run_id or self.run_id(point.inputs),
+            "status": outcome_status,
+            "error": message,
+            "wall_time_s": time.perf_counter() - started,
+            "case_sha256": _sha256(data),
+            "warnings": json.dumps(sorted(set(warnings))),
+            **program_columns(),
+            **point.inputs,
+        }
+        columns = flatten_metrics(metrics)
+        non_finite = [name for name, value in columns.items() if isinstance(value, float) and not math.isfinite(value)]
+        if non_finite:  # never a NaN stored as a result
+            row["status"], row["error"] = "failed", f"non-finite summary metric(s): {', '.join(non_finite[:5])}"
+        row.update(columns)
+        return row
+
+
+def _sha256(data) -> str | None:
+    if data is None:
+        return None
+    return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()
+
+
+@dataclass(frozen=True)
+class FunctionEvaluator:
+    """Evaluate a test function of sensitivity analysis (:mod:`~exu_synchro.studies.benchmark_functions`)."""
+
+    name: str
+    runs_per_task: int = 512
+
+    def run_id(self, inputs: dict) -> str:
+        text = json.dumps({"function": self.name, "inputs": inputs}, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def __call__(self, points) -> list[dict]:
+        function = FUNCTIONS[self.name]
+        rows = []
+        for point in points:
+            started = time.perf_counter()
+            outputs = function(copy.copy(point.inputs))
+            rows.append(
+                {
+                    "run_id": point.run_id or self.run_id(point.inputs),
+                    "status": "ok",
+                    "error": "",
+                    "wall_time_s": time.perf_counter() - started,
+                    "case_sha256": None,
+                    "warnings": "[]",
+                    **program_columns(),
+                    **point.inputs,
+                    **outputs,
+                }
+            )
+        return rows
