@@ -1,5 +1,15 @@
-"""Side-by-side comparison of cases: parallel runs, metrics, differences, verdicts, duty cycles."""
+"""Side-by-side comparison of cases: parallel runs, metrics, differences, verdicts, duty cycles.
 
-from .comparison import DEFAULT_DUTY_CYCLE, SHIPPED_CASES, Comparison, compare_cases, demo_case_files
+The public names are imported on first use (PEP 562), so that a module that
+needs only the run store (the study engine, say) does not import the engine.
+"""
+
+import importlib
 
 __all__ = ["Comparison", "compare_cases", "demo_case_files", "DEFAULT_DUTY_CYCLE", "SHIPPED_CASES"]
+
+
+def __getattr__(name):
+    if name in __all__:
+        return getattr(importlib.import_module(".comparison", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -391,7 +391,9 @@ def _pareto_figures(result, pareto) -> list[StudyFigure]:
     axes.plot(x[ok], y[ok], "o", color="0.7", ms=5, label="evaluated runs")
     if infeasible.any():
         axes.plot(x[infeasible], y[infeasible], "x", color="tab:red", label="violates a constraint")
-    axes.plot(x[front], y[front], "o-", color="tab:blue", ms=6, label="Pareto front")
+    # with more than two objectives the front is a surface: its projection is points, not a line
+    style = "o-" if len(objectives) == 2 else "o"
+    axes.plot(x[front], y[front], style, color="tab:blue", ms=6, label="Pareto front")
     for name, index in pareto["chosen"].items():
         k = position[index]
         axes.annotate(
