@@ -152,7 +152,7 @@ class Seed000Synchronizer:
     def add_phases(self, constraints: dict, phases: dict, marks, force_function, jacobian_function, rise_over) -> None:
         """The seed-000 phases 1a-3b; the blocker's clearance C ends at the gear's tip plane."""
         parts = self.parts
-        sync, xs = parts.case.synchronizer, parts.xs
+        sync = parts.case.synchronizer
         clearance_c = sync.blocker.clearance_to_engaging_teeth
         machine = seed000_phase_machine(
             sync,
@@ -169,8 +169,9 @@ class Seed000Synchronizer:
 
         def blocker_gives_way(state):
             blocker_hook(state)
-            # the sleeve tips reach the gear's tip plane when clearance C is travelled (the handover)
-            marks.tip_plane = float(state.q[xs]) + clearance_c
+            # the sleeve tips reach the gear's tip plane when clearance C is travelled (the handover),
+            # counted from the first entry of 3a, as the blocker travel is (a cone slipping again re-enters 3a)
+            marks.tip_plane = float(machine.marks.x_s_at_3) + clearance_c
 
         machine.entry_hooks["3a"] = blocker_gives_way
         constraints.update(machine.constraints)
