@@ -2,8 +2,9 @@
 
     python bench/study.py [--runs 40] [--workers 2]
 
-Runs the same one-factor grid (cam speed over ``--runs`` levels of the shipped
-2->3 cycloidal case) three ways in this process, each into a fresh store:
+Runs the same one-factor grid (cam speed over ``--runs`` levels from 120 to
+181 rpm, none on the base case's 140 rpm, of the shipped 2->3 cycloidal case)
+three ways in this process, each into a fresh store:
 
 - ``serial``: in this process, one run after the other (the baseline);
 - ``LocalCluster``: ``--workers`` single-threaded Dask worker processes;
@@ -37,7 +38,7 @@ method = "grid"
 [[factor]]
 key = "cam.speed_rpm"
 low = 120.0
-high = 180.0
+high = 181.0
 levels = {runs}
 """
 
@@ -77,7 +78,7 @@ def main():
 
     simulated_s = serial.table["wall_time_s"].sum()
     runs = serial.stats.run
-    print(f"{runs} runs of the 2->3 cycloidal shift (cam speed 120-180 rpm)")
+    print(f"{runs} runs of the 2->3 cycloidal shift (cam speed 120-181 rpm)")
     print(f"serial:           {serial.stats.wall_s:7.2f} s engine ({serial_s:.2f} s with the base run and analysis)")
     print(
         f"LocalCluster x{clustered.stats.workers}: {clustered.stats.wall_s:7.2f} s engine, start-up "
