@@ -49,4 +49,5 @@ class PinCamDefaults:
     link_stiffness: float = 2.0e7
 
 
+#: the assumed values (one shared instance: the dataclass is frozen)
 DEFAULTS = PinCamDefaults()

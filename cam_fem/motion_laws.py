@@ -43,8 +43,8 @@ is the 3-4-5 law plus ``u^3 (1-u)^3 q(u)`` with free Legendre coefficients of
 coefficients).
 
 Constant speed has an infinite acceleration at the rise ends. It is
-represented honestly: :meth:`ConstantSpeed.acceleration` is zero inside the
-rise (the regular part) and the impulses are reported separately by
+represented honestly: :meth:`ConstantSpeed.acceleration <MotionLaw.acceleration>` is
+zero inside the rise (the regular part) and the impulses are reported separately by
 :meth:`MotionLaw.velocity_jumps` (angle, jump of dh/dtheta); the acceleration
 is the regular part plus ``sum(jump * delta(theta - angle))``.
 

@@ -199,7 +199,7 @@ class WearResult:
 
     @property
     def pin_uniformity(self) -> float:
-        """:func:`uniformity_index` of :attr:`pin` over all nodes, zeros included.
+        """:func:`uniformity_index` of the ``pin`` wear over all nodes, zeros included.
 
         Nodes off the groove (a free shank) count as unworn; for the engaged
         part only use ``uniformity_index(pin[model.engaged_nodes])``.
@@ -208,7 +208,7 @@ class WearResult:
 
     @property
     def groove_uniformity(self) -> float:
-        """:func:`uniformity_index` of :attr:`groove` over all bins, zeros included."""
+        """:func:`uniformity_index` of the ``groove`` wear over all bins, zeros included."""
         return uniformity_index(self.groove)[0]
 
 

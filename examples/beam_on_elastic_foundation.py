@@ -1,4 +1,5 @@
-r"""The shift pin as a free-free beam on a Winkler foundation: end deflection vs Hetényi.
+r"""The shift pin as a free-free beam on a Winkler foundation: end deflection vs Hetényi
+====================================================================================
 
 The engaged part of the pin (length ``l``, free at both ends) lies on the groove flanks,
 modelled as a Winkler foundation of modulus ``k`` [N/m^2], and carries the fork's point force

@@ -1,4 +1,5 @@
-r"""Timoshenko cantilever with a tip load: bending plus shear deflection, exact at any mesh.
+r"""Timoshenko cantilever with a tip load: bending plus shear deflection, exact at any mesh
+=======================================================================================
 
 A cantilever of length ``L`` (clamped at ``x = 0``) carries a transverse force ``P`` at its
 free end. Timoshenko beam theory (``EI theta'' + kappa G A (w' - theta) = 0``,

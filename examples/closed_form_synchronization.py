@@ -1,4 +1,5 @@
-r"""Main synchronization time of the generic cone synchronizer against its closed form.
+r"""Main synchronization time of the generic cone synchronizer against its closed form
+==================================================================================
 
 The generic synchronizer of seed 000 (Table 1: J_g = 0.2 kg m^2, J_r = 0.004 kg m^2, cone mean
 radius R_c = 0.1 m, half angle alpha = 7 deg, mu = 0.17) is run through all its phases. In the
@@ -43,14 +44,14 @@ Run from the repository root::
 import math
 import tomllib
 import warnings
-from pathlib import Path
 
 import numpy as np
 
 from exu_synchro import simulate
 from exu_synchro.cases import ConeWedgingWarning, parse_case
+from exu_synchro.comparison import SHIPPED_CASES
 
-CASE_FILE = Path(__file__).resolve().parents[1] / "cases" / "generic_synchronizer.toml"
+CASE_FILE = SHIPPED_CASES / "generic_synchronizer.toml"
 SHIFT_FORCE_N = 300.0
 TOLERANCE = 2e-4  # the 0.02 rpm synchronized-speed tolerance of a ~293 rpm slip, see above
 TOLERANCE_AT_EVENT = 1e-6  # event bracket 1e-7 s of a 0.15 s phase, see above

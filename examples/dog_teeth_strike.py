@@ -1,4 +1,5 @@
-r"""One dog-teeth strike: :func:`exu_synchro.physics.dog_teeth.rebound` against the hand solution.
+r"""One dog-teeth strike: the impulse law against the hand solution
+===============================================================
 
 After synchronization the sleeve dog teeth (sleeve + fork mass ``m1``, moving axially at
 ``v1``) strike the roof-shaped teeth of the gear (inertia ``J`` with the clutch open, turning
@@ -12,6 +13,9 @@ lower case before the strike, upper case after::
 
 so the kinetic energy after over before is ``sqrt(e)``: the code's ``e`` is an *energy*
 restitution, and for a fixed gear it is the fourth power of Newton's coefficient.
+
+The library solves it for the impulse in :func:`exu_synchro.physics.dog_teeth.rebound`; this
+script checks that against the hand solution.
 
 Hand solution (in the sleeve-speed drop, not the impulse the library solves for). Let
 ``D = v1 - V1``. The momentum equation gives ``Omega2 = omega2 + c D`` with

@@ -1,4 +1,4 @@
-"""Command line: ``exu-synchro run|compare|demo|study`` (thin; the Python façade does the work).
+"""Command line: ``exu-synchro run|compare|demo|study|validate`` (thin; the Python façade does the work).
 
 Exit status: 0 success, 2 bad input (file, field, reason on stderr; an unusable
 ``--out`` or one locked by another comparison, found before anything runs), 1
@@ -8,19 +8,24 @@ workers are stopped first). Never a bare traceback.
 
 The engine (Exudyn, scipy, matplotlib, the comparison machinery) is imported
 only once the input has been read and checked, so that a bad case file is
-reported in a fraction of a second.
+reported in a fraction of a second; ``validate`` checks files without it
+(exit 0 when every file is valid, 2 otherwise), and ``--version`` reads the
+installed versions without importing Exudyn. On a terminal, ``run`` shows the
+simulated time on one line that it clears when the run ends.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import shlex
 import signal
 import sys
 import tomllib
 import warnings
 from pathlib import Path
 
+from . import __version__
 from .cases import CaseError, load_case
 from .report.files import OutputError, check_output_folder, safe_folder_name
 from .report.text import verdict_table
@@ -42,6 +47,7 @@ def _terminate(signum, frame):
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="exu-synchro", description="Gearshift dynamics on Exudyn.")
+    parser.add_argument("--version", action=_Version, help="print the versions of exu-synchro and Exudyn and exit")
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser("run", help="run one case file and write summary.json, timeseries.csv, figures")
     run.add_argument("case", help="case file (TOML)")
@@ -65,6 +71,24 @@ def _parser() -> argparse.ArgumentParser:
         help="set a value of the case before it is validated (repeatable): KEY is dotted (cam.speed_rpm), "
         'VALUE a TOML value (180, 6.5, true, [0.0, 37.5], "cycloidal"; a bare word is a string)',
     )
+    run.add_argument("--no-progress", action="store_true", help="no progress line (shown on a terminal only)")
+    run.add_argument("--animate", action="store_true", help="also write animation.mp4 of the shift (gearshift cases)")
+    run.add_argument(
+        "--parquet",
+        action="store_true",
+        help="also write the time series as timeseries.parquet (units in its metadata)",
+    )
+    animate = commands.add_parser(
+        "animate", help="write the animation (MP4, or GIF without an encoder) of a gearshift run folder"
+    )
+    animate.add_argument("run_dir", metavar="RUN_DIR", help="a folder written by exu-synchro run")
+    animate.add_argument("--out", default=None, help="the film, .mp4 or .gif (default: RUN_DIR/animation.mp4)")
+    animate.add_argument("--fps", type=_positive_int, default=25, help="frames per second (default: 25)")
+    animate.add_argument("--duration", type=float, default=10.0, help="film length in seconds (default: 10)")
+    validate = commands.add_parser(
+        "validate", help="check case, study and duty-cycle files without simulating (exit 0 if all are valid, else 2)"
+    )
+    validate.add_argument("files", nargs="+", metavar="FILE", help="case, study or duty-cycle files (TOML)")
     compare = commands.add_parser(
         "compare",
         help="run cases side by side (one process per case) and write comparison.json, report.html and the figures",
@@ -108,6 +132,13 @@ def _parser() -> argparse.ArgumentParser:
         )
         command.add_argument("--no-progress", action="store_true", help="no progress bar")
         command.add_argument(
+            "--report-settings",
+            default=None,
+            metavar="FILE",
+            help="a TOML file with a [report] table: the weights or targets of the recommendation "
+            "(docs/comparison.md; default: the documented defaults)",
+        )
+        command.add_argument(
             "--no-figures",
             action="store_true",
             help="draw no figure: no PNG file, and report.html has its tables and verdicts "
@@ -132,6 +163,23 @@ def _parser() -> argparse.ArgumentParser:
     study.add_argument("--no-progress", action="store_true", help="no progress bar")
     study.add_argument("--no-figures", action="store_true", help="report.html without figures (for batch runs)")
     return parser
+
+
+class _Version(argparse.Action):
+    """``--version``: the package's and Exudyn's versions, read from the installed metadata (no Exudyn import)."""
+
+    def __init__(self, option_strings, dest, help=None):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from importlib import metadata  # 40 ms: only for --version
+
+        try:
+            exudyn = metadata.version("exudyn")
+        except metadata.PackageNotFoundError:
+            exudyn = "not installed"
+        print(f"exu-synchro {__version__} (Exudyn {exudyn}, Python {sys.version.split()[0]})")
+        parser.exit()
 
 
 def _positive_int(text: str) -> int:
@@ -172,13 +220,34 @@ def _run(arguments) -> int:
     }
     if case.kind in not_a_run:
         raise CaseError(arguments.case, [("kind", not_a_run[case.kind])])
+    if arguments.animate and case.kind != "gearshift":
+        raise CaseError(
+            arguments.case, [("--animate", "the animation draws a cam-actuated gear shift (kind gearshift)")]
+        )
     # a case name is a label, never a path: the default folder is made from it
     out = Path(arguments.out) if arguments.out else Path("out") / safe_folder_name(case.name)
     check_output_folder(out)
     from .simulation import simulate  # the engine, once the input is known to be good
+    from .solvers import SimulationError
 
-    result = simulate(case, arguments.integrator)
-    files = result.save(out, figures=not arguments.no_figures)
+    progress = _ProgressLine(case.name) if not arguments.no_progress and sys.stderr.isatty() else None
+    try:
+        result = simulate(case, arguments.integrator, progress=progress)
+    except SimulationError as error:
+        if error.result is not None:  # the rows up to the failure and a summary.json marked "failed"
+            written = error.result.save(out, figures=False, parquet=arguments.parquet, command=arguments.command_line)
+            print("wrote the run up to the failure: " + ", ".join(map(str, written.values())), file=sys.stderr)
+        raise
+    finally:
+        if progress is not None:
+            progress.clear()
+    files = result.save(
+        out, figures=not arguments.no_figures, parquet=arguments.parquet, command=arguments.command_line
+    )
+    if arguments.animate:
+        from .report.animation import write_animation
+
+        files["animation"] = write_animation(out)
     metrics = result.metrics
     print(f"{case.name} ({result.kind}, {result.integrator})")
     if overrides:
@@ -206,6 +275,54 @@ def _run(arguments) -> int:
     return EXIT_OK
 
 
+class _ProgressLine:
+    """``NAME: simulated 45.0 of at most 250 ms`` redrawn in place on stderr, and cleared at the end.
+
+    Called by the integrator at most ten times a second
+    (:mod:`exu_synchro.solvers.progress`); a run refined after an open energy
+    balance starts again from 0.
+    """
+
+    def __init__(self, label: str):
+        self.label = label
+        self.shown = False
+
+    def __call__(self, t: float, end_time: float) -> None:
+        sys.stderr.write(f"\r{self.label}: simulated {t * 1e3:.1f} of at most {end_time * 1e3:.0f} ms{_CLEAR_TO_END}")
+        sys.stderr.flush()
+        self.shown = True
+
+    def clear(self) -> None:
+        if self.shown:
+            sys.stderr.write("\r" + _CLEAR_TO_END)
+            sys.stderr.flush()
+
+
+#: the terminal control sequence that erases from the cursor to the end of the line
+_CLEAR_TO_END = "\033[K"
+
+
+def _validate(arguments) -> int:
+    """Check every file as a run would (a study with its base case and factor keys); print every problem."""
+    invalid = 0
+    for path in arguments.files:
+        try:
+            case = load_case(path)
+            if case.kind == "study":
+                from .studies import load_study  # its base case and the keys it varies, checked as a run checks them
+
+                load_study(path)
+        except CaseError as error:
+            invalid += 1
+            for line in str(error).splitlines():
+                print(f"error: {line}", file=sys.stderr)
+            continue
+        print(f"{path}: valid ({case.kind} {case.name!r})")
+    if invalid and len(arguments.files) > 1:
+        print(f"error: {invalid} of {len(arguments.files)} files are not valid", file=sys.stderr)
+    return EXIT_BAD_INPUT if invalid else EXIT_OK
+
+
 def _compare(arguments) -> int:
     if len(arguments.cases) < 2:
         print("error: compare needs at least two case files", file=sys.stderr)
@@ -227,6 +344,14 @@ def _demo(arguments) -> int:
         return EXIT_BAD_INPUT
     duty_cycle = DEFAULT_DUTY_CYCLE if arguments.duty_cycle == "shipped" else arguments.duty_cycle
     return _comparison(cases, arguments, duty_cycle)
+
+
+def _animate(arguments) -> int:
+    from .report.animation import write_animation
+
+    path = write_animation(arguments.run_dir, arguments.out, fps=arguments.fps, duration=arguments.duration)
+    print(f"wrote {path}")
+    return EXIT_OK
 
 
 def _study(arguments) -> int:
@@ -258,12 +383,26 @@ def _study(arguments) -> int:
     return EXIT_OK if result.failed.empty else EXIT_FAILED
 
 
+def _reproducing_command(arguments, cases, duty_cycle) -> str:
+    """The command line that reproduces a comparison (recorded in the report); demo takes no case files."""
+    listed = [] if arguments.command == "demo" else list(map(str, cases))
+    return shlex.join(
+        ["exu-synchro", arguments.command, *listed, "--out", str(arguments.out)]
+        + (["--duty-cycle", str(duty_cycle)] if duty_cycle else [])
+        + (["--report-settings", str(arguments.report_settings)] if arguments.report_settings else [])
+        + (["--integrator", arguments.integrator] if arguments.integrator != "exudyn" else [])
+    )
+
+
 def _comparison(cases, arguments, duty_cycle) -> int:
     """Run a comparison and print its verdict table; the exit status is :attr:`Comparison.exit_status`."""
-    command = " ".join(
-        ["exu-synchro", arguments.command, *map(str, cases), "--out", str(arguments.out)]
-        + (["--duty-cycle", str(duty_cycle)] if duty_cycle else [])
-    )
+    command = _reproducing_command(arguments, cases, duty_cycle)
+    settings = None
+    if arguments.report_settings is not None:
+        from .comparison import report_metric_keys
+        from .report.settings import load_report_settings
+
+        settings = load_report_settings(arguments.report_settings, report_metric_keys())
     check_output_folder(arguments.out)
     from .comparison import compare_cases  # the engine, once the output folder is known to be usable
 
@@ -277,6 +416,7 @@ def _comparison(cases, arguments, duty_cycle) -> int:
             progress=not arguments.no_progress,
             figures=not arguments.no_figures,
             command=command,
+            report_settings=settings,
         )
     except OSError as error:
         print(f"error: cannot write the comparison into {arguments.out}: {error}", file=sys.stderr)
@@ -311,11 +451,21 @@ def _comparison(cases, arguments, duty_cycle) -> int:
 def main(argv=None) -> int:
     """Entry point of the ``exu-synchro`` console script."""
     arguments = _parser().parse_args(argv)
+    # the command exactly as typed, recorded in summary.json's provenance (docs/summary.md)
+    arguments.command_line = shlex.join(["exu-synchro", *(sys.argv[1:] if argv is None else argv)])
     with warnings.catch_warnings(), _sigterm_raises():
         warnings.simplefilter("always")
         warnings.showwarning = _print_warning
         try:
-            return {"run": _run, "compare": _compare, "demo": _demo, "study": _study}[arguments.command](arguments)
+            command = {
+                "run": _run,
+                "compare": _compare,
+                "demo": _demo,
+                "study": _study,
+                "validate": _validate,
+                "animate": _animate,
+            }
+            return command[arguments.command](arguments)
         except CaseError as error:
             for line in str(error).splitlines():
                 print(f"error: {line}", file=sys.stderr)
@@ -354,7 +504,7 @@ def _simulation_error():
 
 
 def _resume_hint(arguments) -> str:
-    if arguments.command == "run":
+    if arguments.command in ("run", "validate", "animate"):
         return ""
     if arguments.command == "study":
         return "; every finished run is kept in the study folder's rows/: run the same command to resume"

@@ -6,6 +6,14 @@ misses the tolerance is repeated with the step halved (Exudyn) or the
 tolerances divided by 32 (RADAU5, fifth order: the error of a halved step),
 at most :data:`MAX_STEP_HALVINGS` times, and otherwise fails naming the phase
 where the balance opened.
+
+A run that fails after its model was built raises a :class:`SimulationError`
+whose ``result`` is the partial result (:func:`~exu_synchro.results.failed_result`):
+the series up to the failure (up to the first non-finite sample; the whole
+run for an energy balance that does not close), marked failed, ready to be
+saved like any result. A result records the command that reproduces it
+(``result.command``) when its case is a file run unchanged: ``exu-synchro run
+FILE --integrator NAME``.
 """
 
 from __future__ import annotations
@@ -14,22 +22,35 @@ import contextlib
 import dataclasses
 import inspect
 import math
+import shlex
+import warnings
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from .cases import CaseError
+from .cases import CaseError, load_case
+from .cases.loader import case_source
 from .models import build_model
-from .results import RESULTS
+from .results import RESULTS, case_sha256, failed_result
 from .results.energy import largest_phase_residual
 from .solvers import INTEGRATORS, SimulationError, SolverSettings, integrate
+from .solvers.history import failures_carry_history
 
-__all__ = ["simulate", "exudyn_settings", "integrator_options", "MAX_STEP_HALVINGS"]
+__all__ = [
+    "simulate",
+    "exudyn_settings",
+    "integrator_options",
+    "reproducing_command",
+    "MAX_STEP_HALVINGS",
+    "OBSERVING_OPTIONS",
+]
 
 #: how often a run whose energy balance does not close is repeated with a refined step
 MAX_STEP_HALVINGS = 2
 #: RADAU5 is of order 5: halving its steps divides its local error by 2**5
 _RADAU_TOLERANCE_FACTOR = 2.0**-5
+#: integrator options that watch a run without changing it (the progress callback of the command line)
+OBSERVING_OPTIONS = ("progress",)
 
 
 def exudyn_settings(case) -> SolverSettings:
@@ -86,16 +107,15 @@ def _failing_as(stage: str, time: float, what: str):
         raise SimulationError(stage, time, f"{what}: {error}") from error
 
 
-def _first_non_finite(result) -> tuple[str, float] | None:
-    """``(what, time)`` of the first non-finite series sample or summary value, or None."""
+def _first_non_finite(result) -> tuple[str, int] | None:
+    """``(what, sample)`` of the first non-finite series sample, or of a summary value (the last sample), or None."""
     for name, values in result.series.items():
         values = np.asarray(values)
         if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
-            index = int(np.flatnonzero(~np.isfinite(values))[0])
-            return f"the series {name}", float(result.time[index])
+            return f"the series {name}", int(np.flatnonzero(~np.isfinite(values))[0])
     for path, value in _numbers(result.metrics):
         if not math.isfinite(value):
-            return f"the summary value {path}", float(result.time[-1])
+            return f"the summary value {path}", len(result.time) - 1
     return None
 
 
@@ -119,6 +139,28 @@ def _phase_at(result, time: float) -> str:
     return str(names[index])
 
 
+def _with_partial_result(error: SimulationError, case, model, history, samples: int | None = None):
+    """``error`` with its partial result (:func:`failed_result`) attached; a partial result that cannot
+    be made is a note on the error, never a second error hiding the first."""
+    try:
+        error.result = failed_result(case, model, history, error, samples)
+    except Exception as reason:  # the states near a failure may break a series: the failure itself must show
+        error.add_note(f"no partial result: {type(reason).__name__}: {reason}")
+    return error
+
+
+def reproducing_command(case, integrator: str) -> str | None:
+    """``exu-synchro run FILE --integrator NAME`` when the case is its file unchanged (same digest), else None."""
+    source = case_source(case)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the file's warnings were shown when it was read
+            unchanged = case_sha256(load_case(source)) == case_sha256(case)
+    except (CaseError, OSError, ValueError):  # built in Python, changed, or no longer readable
+        return None
+    return shlex.join(["exu-synchro", "run", source, "--integrator", integrator]) if unchanged else None
+
+
 def simulate(case, integrator: str = "exudyn", **options):
     """Run a validated case with the named integrator and return its :class:`~exu_synchro.results.ShiftResult`.
 
@@ -137,13 +179,24 @@ def simulate(case, integrator: str = "exudyn", **options):
     SimulationError
         If the run fails, gives a non-finite number, or its energy balance
         does not close within the case's tolerance after
-        :data:`MAX_STEP_HALVINGS` refinements (module docstring).
+        :data:`MAX_STEP_HALVINGS` refinements (module docstring). Its
+        ``result`` is the partial result (None when the model could not be built).
     """
     if integrator not in INTEGRATORS:
         raise ValueError(f"unknown integrator {integrator!r}; choose one of {tuple(INTEGRATORS)}")
+    # integrator options the command line cannot give: no command reproduces the run
+    changing = set(options) - set(OBSERVING_OPTIONS)
+    command = None if changing else reproducing_command(case, integrator)
     # one BLAS thread: a multithreaded BLAS sums in an order that depends on the thread count
-    with threadpool_limits(limits=1, user_api="blas"):
-        return _simulate_until_balanced(case, integrator, options)
+    try:
+        with threadpool_limits(limits=1, user_api="blas"):
+            result = _simulate_until_balanced(case, integrator, options)
+    except SimulationError as error:
+        if error.result is not None:
+            error.result.command = command
+        raise
+    result.command = command
+    return result
 
 
 def _simulate_until_balanced(case, integrator: str, options: dict):
@@ -153,24 +206,36 @@ def _simulate_until_balanced(case, integrator: str, options: dict):
     for halvings in range(MAX_STEP_HALVINGS + 1):
         with _failing_as("set-up", 0.0, "the model cannot be built"):
             model = build_model(case)  # a built model keeps its run state: one model per integration
-        history = integrate(model, integrator, **_refined(integrator, base_options, halvings))
-        with _failing_as("evaluation", float(history.time[-1]), "the results cannot be evaluated"):
-            result = RESULTS[case.kind](case, model, history)
+        try:
+            with failures_carry_history():
+                history = integrate(model, integrator, **_refined(integrator, base_options, halvings))
+        except SimulationError as error:
+            if error.history is not None:
+                _with_partial_result(error, case, model, error.history)
+            raise
+        try:
+            with _failing_as("evaluation", float(history.time[-1]), "the results cannot be evaluated"):
+                result = RESULTS[case.kind](case, model, history)
+        except SimulationError as error:
+            _with_partial_result(error, case, model, history)
+            raise
         non_finite = _first_non_finite(result)
         if non_finite is not None:
-            what, time = non_finite
-            raise SimulationError(
+            what, sample = non_finite
+            time = float(result.time[sample])
+            failure = SimulationError(
                 _phase_at(result, time),
                 time,
                 f"{what} is not finite (an input at the edge of its range, or a law evaluated outside its domain)",
             )
+            raise _with_partial_result(failure, case, model, history, sample)
         error = result.metrics["energy_balance_error"]
         if error <= tolerance:
             result.metrics["step_halvings"] = halvings
             return result
     phase, start, residual = largest_phase_residual(model, history)
     refinement = "step" if integrator == "exudyn" else "RADAU5 tolerances (as for a halved step)"
-    raise SimulationError(
+    failure = SimulationError(
         phase,
         start,
         f"the energy balance does not close: error {error:.2e} > simulation.energy_balance_tolerance "
@@ -178,3 +243,4 @@ def _simulate_until_balanced(case, integrator: str, options: dict):
         f"residual opened in phase {phase} (a stiff contact or impact not resolved by the step: try a "
         "smaller simulation.step_size_ms or less numerical damping)",
     )
+    raise _with_partial_result(failure, case, model, history)

@@ -17,17 +17,28 @@ the same way (docs/parameter_sets.md).
 
 from __future__ import annotations
 
+import difflib
 import re
 import reprlib
 from functools import cache
-from typing import Any
+from typing import Any, Literal, get_args, get_origin
 
 from pydantic import BaseModel, ConfigDict, PrivateAttr, ValidationError
 
 from ..units import SUFFIX_TO_SI, split_suffix
 from .overrides import OverrideError, apply_overrides
 
-__all__ = ["CaseError", "CaseModel", "si_fields", "echo", "one_line", "validated", "toml_type", "UPDATED"]
+__all__ = [
+    "CaseError",
+    "CaseModel",
+    "si_fields",
+    "echo",
+    "one_line",
+    "validated",
+    "toml_type",
+    "did_you_mean",
+    "UPDATED",
+]
 
 #: longest quoted input value in a message
 MAX_ECHO = 60
@@ -156,7 +167,7 @@ def validated(schema: type[CaseModel], data: dict[str, Any], source: str) -> Cas
     try:
         case = schema.model_validate(data)
     except ValidationError as error:
-        raise CaseError(source, _merge_unit_mistakes([_problem(e, data) for e in error.errors()])) from None
+        raise CaseError(source, _merge_unit_mistakes([_problem(e, data, schema) for e in error.errors()])) from None
     case._source = source
     return case
 
@@ -187,17 +198,16 @@ def toml_type(value) -> str:
     return {list: "an array", dict: "a table"}.get(type(value), "a date or time")
 
 
-def _location(location, data) -> tuple[list[str], Any]:
-    """The path of a pydantic error location in the user's file, and the table holding its last part.
+def _location(location, data) -> list[str]:
+    """The path of a pydantic error location in the user's file.
 
     A tagged union (``synchronizer`` chosen by its ``fidelity``) puts the tag into
     the location (``synchronizer.simple.cone``); the user's file has no such
     table, so a part that is not a key of its table but one of its string values
     is left out.
     """
-    parts, node, table = [], data, None
+    parts, node = [], data
     for part in location:
-        table = node
         if isinstance(node, dict) and part in node:
             node = node[part]
         elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
@@ -207,7 +217,7 @@ def _location(location, data) -> tuple[list[str], Any]:
         else:
             node = None
         parts.append(one_line(str(part), _KEY_PART_LENGTH))
-    return parts, table
+    return parts
 
 
 def _field_path(parts) -> str:
@@ -233,24 +243,33 @@ def _reason(error: dict[str, Any]) -> str:
     return message
 
 
-def _problem(error: dict[str, Any], data: dict[str, Any]):
-    """``(field path, pydantic error type, reason)`` of one pydantic error on ``data``."""
+def _problem(error: dict[str, Any], data: dict[str, Any], schema: type[CaseModel]):
+    """``(field path, pydantic error type, reason, path of the field meant or None)`` of one pydantic error.
+
+    The last part is set for an unknown key that is a field of its section
+    under another unit suffix (``cam.speed_rad_s`` for ``cam.speed_rpm``): that
+    field's own "missing" problem is then the same mistake
+    (:func:`_merge_unit_mistakes`).
+    """
     kind = error.get("type", "")
-    path, table = _location(error["loc"], data)
+    path = _location(error["loc"], data)
     context = error.get("ctx", {})
     if kind == "missing":
-        return _field_path(path), kind, "required field is missing"
+        return _field_path(path), kind, "required field is missing", None
     if kind == "extra_forbidden":
-        twin = _unit_twin(error["loc"][-1], table)
+        key, fields = error["loc"][-1], section_keys(schema, error["loc"][:-1])
+        twin = _unit_twin(key, fields)
         if twin is not None:
-            return _field_path(path), kind, _wrong_unit(twin)
-        return _field_path(path), kind, "unknown key (misspelt, or a unit suffix missing?)"
+            return _field_path(path), kind, _wrong_unit(twin), _field_path([*path[:-1], twin])
+        hint = did_you_mean(str(key), fields) or " (misspelt, or a unit suffix missing?)"
+        return _field_path(path), kind, "unknown key" + hint, None
     if kind in ("union_tag_invalid", "union_tag_not_found"):
         path.append(str(context.get("discriminator", "")).strip("'"))
         expected = context.get("expected_tags", "")
         if kind == "union_tag_not_found":
-            return _field_path(path), kind, f"required field is missing (one of {one_line(expected, 60)})"
-        return _field_path(path), kind, f"must be one of {one_line(expected, 60)} (got {echo(context.get('tag'))})"
+            return _field_path(path), kind, f"required field is missing (one of {one_line(expected, 60)})", None
+        reason = f"must be one of {one_line(expected, 60)} (got {echo(context.get('tag'))})"
+        return _field_path(path), kind, reason, None
     message = _reason(error)
     named = _FIELD_IN_MESSAGE.match(message) if kind == "value_error" else None
     if named is not None:
@@ -258,7 +277,7 @@ def _problem(error: dict[str, Any], data: dict[str, Any]):
         message = named.group(2)
     if "input" in error and not isinstance(error["input"], dict):
         message += f" (got {echo(error['input'])})"
-    return _field_path(path), kind, message
+    return _field_path(path), kind, message, None
 
 
 def _stem(key: str) -> str:
@@ -271,38 +290,64 @@ def _wrong_unit(field: str) -> str:
     return f"wrong unit suffix: this field is {field} (give the value in {split_suffix(field)[1]})"
 
 
-def _unit_twin(key, table) -> str | None:
-    """A key of ``table`` with a unit suffix and the stem of the unknown ``key`` (``speed_rpm`` for ``speed_rad_s``).
-
-    The twin passed validation, so it is the field the user meant with another
-    unit (as ``--set cam.speed_rad_s=3`` beside the file's ``speed_rpm``).
-    """
-    if not isinstance(table, dict) or not isinstance(key, str):
+def _unit_twin(key, fields) -> str | None:
+    """The field among ``fields`` with a unit suffix and the stem of the unknown ``key`` (``speed_rpm`` for
+    ``speed_rad_s``): the field the user meant, given in another unit."""
+    if not isinstance(key, str):
         return None
-    return next(
-        (
-            name
-            for name in table
-            if name != key and isinstance(name, str) and split_suffix(name)[1] and _stem(name) == _stem(key)
-        ),
-        None,
+    return next((name for name in fields if name != key and split_suffix(name)[1] and _stem(name) == _stem(key)), None)
+
+
+#: how alike an unknown key and a field must be to be suggested (difflib's ratio; 0.6 is difflib's default)
+SUGGESTION_CUTOFF = 0.6
+
+
+def did_you_mean(word: str, choices) -> str:
+    """`` (did you mean 'name'?)`` with the one of ``choices`` closest to ``word``, or ``""`` if none is close."""
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=SUGGESTION_CUTOFF)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def section_keys(schema: type[CaseModel], location) -> tuple[str, ...]:
+    """The keys ``schema`` allows in the table at ``location`` (a pydantic error location), sorted.
+
+    A list index passes through to the list's items; a part that is no field is
+    the tag of a tagged union (``synchronizer.simple.cone``) and picks the
+    members whose literal fields hold it. ``()`` where the location leaves the
+    schema (a free table such as a study's ``fixed``).
+    """
+    sections = [schema]
+    for part in location:
+        if isinstance(part, int):
+            continue
+        if any(part in section.model_fields for section in sections):
+            sections = [
+                inner
+                for section in sections
+                if part in section.model_fields
+                for inner in _sections_in(section.model_fields[part].annotation)
+            ]
+        else:
+            sections = [section for section in sections if _has_tag(section, part)]
+    return tuple(sorted({name for section in sections for name in section.model_fields}))
+
+
+def _sections_in(annotation) -> list[type[CaseModel]]:
+    """The case sections an annotation holds (``Cam``, ``list[StudyFactor]``, ``Simple | Detailed``, ...)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [section for argument in get_args(annotation) for section in _sections_in(argument)]
+
+
+def _has_tag(section: type[CaseModel], tag) -> bool:
+    """Whether a literal field of ``section`` can hold ``tag`` (the member a tagged union chose)."""
+    return any(
+        get_origin(field.annotation) is Literal and tag in get_args(field.annotation)
+        for field in section.model_fields.values()
     )
 
 
 def _merge_unit_mistakes(problems):
-    """Report an unknown key plus a missing key of the same stem as one wrong-unit problem."""
-    missing = [path for path, kind, _ in problems if kind == "missing"]
-    merged, consumed = [], set()
-    for path, kind, reason in problems:
-        if kind == "extra_forbidden":
-            section, _, name = path.rpartition(".")
-            twin = next(
-                (m for m in missing if m.rpartition(".")[0] == section and _stem(m.rpartition(".")[2]) == _stem(name)),
-                None,
-            )
-            if twin is not None:
-                consumed.add(twin)
-                merged.append((path, _wrong_unit(twin.rpartition(".")[2])))
-                continue
-        merged.append((path, reason))
-    return [(path, reason) for path, reason in merged if path not in consumed]
+    """``(path, reason)`` of every problem, less the "missing" one of a field given under another unit suffix."""
+    meant = {twin for *_, twin in problems if twin is not None}
+    return [(path, reason) for path, kind, reason, _ in problems if not (kind == "missing" and path in meant)]

@@ -6,7 +6,14 @@ needs only the run store (the study engine, say) does not import the engine.
 
 import importlib
 
-__all__ = ["Comparison", "compare_cases", "demo_case_files", "DEFAULT_DUTY_CYCLE", "SHIPPED_CASES"]
+__all__ = [
+    "Comparison",
+    "compare_cases",
+    "demo_case_files",
+    "report_metric_keys",
+    "DEFAULT_DUTY_CYCLE",
+    "SHIPPED_CASES",
+]
 
 
 def __getattr__(name):

@@ -43,7 +43,14 @@ from .runner import RunOutcome, RunTask, run_with_followers
 from .store import RunStore, fingerprint
 from .verdicts import DUTY_CYCLE_METRICS, TIE_TOLERANCE, VERDICT_METRICS, metric_differences, verdicts
 
-__all__ = ["Comparison", "compare_cases", "demo_case_files", "SHIPPED_CASES", "DEFAULT_DUTY_CYCLE"]
+__all__ = [
+    "Comparison",
+    "compare_cases",
+    "demo_case_files",
+    "report_metric_keys",
+    "SHIPPED_CASES",
+    "DEFAULT_DUTY_CYCLE",
+]
 
 #: where the shipped cases live (an editable install keeps them beside the package)
 SHIPPED_CASES = Path(__file__).resolve().parents[2] / "cases"
@@ -162,6 +169,14 @@ def _with_stores(out: Path, tasks, followers, schedule):
     return [_kept(task, folder) for task, folder in zip(tasks, case_folders)], kept_followers
 
 
+def report_metric_keys() -> list[str]:
+    """The keys the ``weights`` and ``targets`` of a ``[report]`` table may name (verdict metrics and
+    engineering quantities)."""
+    from ..report.engineering import QUANTITIES
+
+    return [spec.key for spec in VERDICT_METRICS + DUTY_CYCLE_METRICS] + list(QUANTITIES)
+
+
 def compare_cases(
     paths: Sequence,
     out_dir=None,
@@ -172,6 +187,7 @@ def compare_cases(
     report: bool = True,
     figures: bool = True,
     command: str = "",
+    report_settings=None,
 ) -> Comparison:
     """Run cases side by side and write comparison.json, report.html and the figures.
 
@@ -199,6 +215,9 @@ def compare_cases(
         that the figures were skipped.
     command : str
         The command line, recorded in the report.
+    report_settings : ReportSettings, optional
+        The user's recommendation rule and targets
+        (:func:`~exu_synchro.report.settings.load_report_settings`; default: the documented defaults).
 
     Raises
     ------
@@ -245,7 +264,9 @@ def compare_cases(
         comparison.data = _comparison_data(comparison, schedule, integrator, command)
         comparison.data["wall_time"] = time.perf_counter() - started
         if out is not None and comparison.good:
-            comparison.files = write_outputs(comparison, out, schedule, report=report, figures=figures)
+            comparison.files = write_outputs(
+                comparison, out, schedule, report=report, figures=figures, settings=report_settings
+            )
     return comparison
 
 

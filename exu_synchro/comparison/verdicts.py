@@ -1,15 +1,24 @@
-"""Differences to the reference case and the verdict per metric (who wins, by how much, or a tie).
+"""Differences to the reference case and the verdict per metric (best and worst beyond a tolerance, or a tie).
 
 Verdict
-    Per metric, the case with the best value (lower is better except for the
-    uniformity indices), the runner-up and the margin ``|best - runner-up|``,
-    also as a percentage of the runner-up's value. A margin below the metric's
-    tolerance is a tie: :data:`TIE_TOLERANCE` (1 %), 5 % for the pin force at
-    ring contact. Halving the step of the five shipped 2->3 cases changed
-    (2026-12-13): the pin force at ring contact by up to 3.0 % (a peak of the
-    barely resolved pin vibration), the peak pin wear by 0.27 %, the pin
-    uniformity index by 0.22 %, every other verdict metric by less than
-    0.06 %.
+    Per metric (lower is better except for the uniformity indices) the cases
+    are ranked and compared within the metric's tolerance, a fraction of the
+    row's scale (the largest magnitude of the row, so that a difference
+    between two zeros and a small value is measured against what the metric
+    reaches). The tolerance is the larger of the step tolerance
+    (:data:`TIE_TOLERANCE`, 1 %; 5 % for the pin force at ring contact) and,
+    when the same cases were also run with the other integrator, the
+    metric's integrator spread (:func:`integrator_spread`). The *best* cases
+    are those within the tolerance of the best value, the *worst* those
+    within it of the worst value; a case within it of both is neither. When
+    the whole row lies within the tolerance it is a tie and nobody is marked.
+    Cases of different kinds or of different shifts are not ranked at all:
+    every row says so (``refused``).
+Step tolerance
+    Halving the step of the five shipped 2->3 cases changed (2026-12-13): the
+    pin force at ring contact by up to 3.0 % (a peak of the barely resolved
+    pin vibration), the peak pin wear by 0.27 %, the pin uniformity index by
+    0.22 %, every other verdict metric by less than 0.06 %.
 Differences
     For every scalar metric and case: ``value - reference`` and
     ``(value - reference) / |reference|``, the reference being the first
@@ -30,10 +39,12 @@ __all__ = [
     "DUTY_CYCLE_METRICS",
     "metric_differences",
     "verdicts",
+    "integrator_spread",
+    "unrankable",
     "percent",
 ]
 
-#: relative margin below which a verdict is a tie (see the module docstring)
+#: step tolerance: a difference below this fraction of a row's scale is no difference (see the module docstring)
 TIE_TOLERANCE = 0.01
 
 
@@ -58,6 +69,7 @@ VERDICT_METRICS = (
     MetricSpec("peak_pin_force", "peak pin contact force", "N", 1.0, "lower"),
     MetricSpec("pin_force_at_ring_contact", "pin force at ring contact", "N", 1.0, "lower", 0.05),
     MetricSpec("peak_shift_force", "peak shift (fork) force", "N", 1.0, "lower"),
+    MetricSpec("peak_cam_torque", "peak cam torque (sizes the motor)", "N m", 1.0, "lower"),
     MetricSpec("friction_work", "cone friction work", "J", 1.0, "lower"),
     MetricSpec("wear_pin_peak", "peak pin wear", "c_w", 1.0, "lower"),
     MetricSpec("wear_pin_mean", "mean pin wear", "c_w", 1.0, "lower"),
@@ -106,62 +118,139 @@ def metric_differences(metrics: dict[str, dict[str, object]], reference: str) ->
     return table
 
 
-def verdicts(metrics: dict[str, dict[str, object]], specs: Sequence[MetricSpec] = VERDICT_METRICS) -> list[dict]:
-    """Which case wins each metric, over whom, by how much.
+def unrankable(metrics: dict[str, dict[str, object]]) -> str | None:
+    """Why these cases cannot be ranked against each other (different kinds or shifts), or None."""
+    for key, what in (("kind", "kinds"), ("shift", "shifts")):
+        found = list(dict.fromkeys(str(m[key]) for m in metrics.values() if m.get(key) is not None))
+        if len(found) > 1:
+            return (
+                f"not ranked: the cases are of different {what} ({', '.join(found)}); "
+                "a verdict compares designs of one task, so compare cases of one kind and one shift"
+            )
+    return None
+
+
+def integrator_spread(
+    first: dict[str, dict[str, object]],
+    second: dict[str, dict[str, object]],
+    specs: Sequence[MetricSpec] = VERDICT_METRICS,
+) -> dict[str, float]:
+    """Largest relative difference per metric between two integrators' runs of the same cases.
+
+    Parameters
+    ----------
+    first, second : dict of case -> metrics
+        The metrics of the same cases run with each integrator (cases in only one are skipped).
+    specs : sequence of MetricSpec
+
+    Returns
+    -------
+    dict of metric -> fraction
+        ``max over cases |a - b| / max(|a|, |b|)`` (0 where both are 0); only metrics both runs have.
+    """
+    spread: dict[str, float] = {}
+    for spec in specs:
+        pairs = [
+            (float(first[name][spec.key]), float(second[name][spec.key]))
+            for name in first
+            if name in second and _scalar(first[name].get(spec.key)) and _scalar(second[name].get(spec.key))
+        ]
+        if pairs:
+            spread[spec.key] = max(abs(a - b) / max(abs(a), abs(b)) if (a or b) else 0.0 for a, b in pairs)
+    return spread
+
+
+def verdicts(
+    metrics: dict[str, dict[str, object]],
+    specs: Sequence[MetricSpec] = VERDICT_METRICS,
+    spread: dict[str, float] | None = None,
+) -> list[dict]:
+    """Which cases are best and worst in each metric beyond its tolerance (see the module docstring).
+
+    Parameters
+    ----------
+    metrics : dict of case -> metrics (SI)
+    specs : sequence of MetricSpec
+    spread : dict of metric -> fraction, optional
+        The integrator spread (:func:`integrator_spread`) when both integrators ran; it widens the
+        tolerance of its metric.
 
     Returns
     -------
     list of dict
         Per metric present in at least one case: ``metric``, ``label``,
         ``unit``, ``better``, ``values`` (case -> value in display units),
-        ``winner``, ``runner_up`` (None for a single case), ``margin``
-        (display units), ``margin_percent`` (of the runner-up's value),
-        ``tie`` (margin below the metric's tolerance), ``tied`` (the cases
-        within that tolerance of the best, best first), ``tolerance_percent``,
-        ``worst`` and ``spread_percent`` (best vs worst, of the worst's value).
+        ``best`` (the marked best cases, best first) and ``worst_cases``
+        (the marked worst cases; both empty for a tie, a single case or a
+        refused row), ``winner`` (the best value's case), ``runner_up``
+        (the best case outside the best group; for a tie the second
+        ranked), ``margin`` (display units) and ``margin_percent`` (of the
+        row's scale) between them, ``tie`` (the whole row within the
+        tolerance), ``tied`` (the cases within the tolerance of the best),
+        ``worst`` (the worst value's case), ``spread_percent`` (best vs
+        worst, of the scale), ``tolerance_percent`` (the one applied),
+        ``step_tolerance_percent``, ``integrator_spread_percent`` (None
+        without it) and ``refused`` (why the row is not ranked, or None).
     """
+    spread = spread or {}
+    refused = unrankable(metrics)
     rows = []
     for spec in specs:
         values = {name: float(m[spec.key]) * spec.scale for name, m in metrics.items() if _scalar(m.get(spec.key))}
         if not values:
             continue
         ranked = sorted(values, key=values.get, reverse=(spec.better == "higher"))
-        best, worst = ranked[0], ranked[-1]
+        tolerance = max(spec.tolerance, spread.get(spec.key, 0.0))
         row = {
             "metric": spec.key,
             "label": spec.label,
             "unit": spec.unit,
             "better": spec.better,
             "values": values,
-            "winner": best,
+            "best": [],
+            "worst_cases": [],
+            "winner": ranked[0],
             "runner_up": None,
             "margin": None,
             "margin_percent": None,
             "tie": False,
-            "tied": [best],
-            "tolerance_percent": 100.0 * spec.tolerance,
-            "worst": worst,
+            "tied": [ranked[0]],
+            "worst": ranked[-1],
             "spread_percent": None,
+            "tolerance_percent": 100.0 * tolerance,
+            "step_tolerance_percent": 100.0 * spec.tolerance,
+            "integrator_spread_percent": 100.0 * spread[spec.key] if spec.key in spread else None,
+            "refused": refused,
         }
-        if len(ranked) > 1:
-            runner = ranked[1]
-            margin = abs(values[best] - values[runner])
-            row.update(
-                runner_up=runner,
-                margin=margin,
-                margin_percent=percent(margin, values[runner]),
-                spread_percent=percent(abs(values[best] - values[worst]), values[worst]),
-            )
-            margin_percent = row["margin_percent"]
-            row["tie"] = margin == 0.0 if margin_percent is None else margin_percent < 100.0 * spec.tolerance
-            row["tied"] = [name for name in ranked if _within(values[best], values[name], spec.tolerance)]
+        if refused is not None:
+            row.update(winner=None, worst=None, tied=[])
+        elif len(ranked) > 1:
+            row.update(_ranking(values, ranked, tolerance))
         rows.append(row)
     return rows
 
 
-def _within(best: float, value: float, tolerance: float) -> bool:
-    """``value`` is within ``tolerance`` of ``best`` (relative to ``|value|``; equal zeros are)."""
-    return abs(value - best) <= tolerance * abs(value) if value != 0.0 else best == 0.0
+def _ranking(values: dict[str, float], ranked: list[str], tolerance: float) -> dict:
+    """Best and worst groups, runner-up and margin of a row of two or more values (ranked best first)."""
+    scale = max(abs(value) for value in values.values())
+    limit = tolerance * scale
+    best, worst = values[ranked[0]], values[ranked[-1]]
+    near_best = [name for name in ranked if abs(values[name] - best) <= limit]
+    near_worst = [name for name in ranked if abs(values[name] - worst) <= limit]
+    tie = abs(best - worst) <= limit
+    outside = [name for name in ranked if name not in near_best]
+    runner = ranked[1] if tie else outside[0]
+    margin = abs(best - values[runner])
+    return {
+        "best": [] if tie else [name for name in near_best if name not in near_worst],
+        "worst_cases": [] if tie else [name for name in near_worst if name not in near_best],
+        "runner_up": runner,
+        "margin": margin,
+        "margin_percent": percent(margin, scale) if scale else 0.0,  # a row of zeros: no difference at all
+        "tie": tie,
+        "tied": ranked if tie else near_best,
+        "spread_percent": percent(abs(best - worst), scale) if scale else 0.0,
+    }
 
 
 def percent(difference: float, of: float) -> float | None:

@@ -18,7 +18,7 @@ from cam_fem import wear
 from .detailed import Seed000Synchronizer
 from .gearshift_parts import GearshiftParts, force_phase
 from .lockup import LockupSynchronizer
-from .meshing import MeshingState, add_cam_failures, meshing_phases
+from .meshing import MeshingState, add_cam_failures, initial_tooth_offset, meshing_phases
 from .phases import OutputSeries, OutputValue, PhaseModel, once_per_history
 
 __all__ = [
@@ -112,6 +112,23 @@ def groove_kinematics(law, cam_speed: float) -> dict:
 GROOVE_KINEMATICS_UNITS = {"law_continuity": "-", "groove_velocity_step": "m/s", "peak_groove_acceleration": "m/s^2"}
 
 
+def _schematic_geometry(parts: GearshiftParts) -> dict:
+    """The sizes :mod:`exu_synchro.report.shift_scene` draws the mechanism with [m, rad]."""
+    case, teeth = parts.case, parts.teeth
+    return {
+        "cam_radius": case.cam.radius,
+        "pin_radius": case.pin.radius,
+        "pin_backlash": case.pin.backlash,
+        "pin_free_length": case.pin.free_length,
+        "pin_engaged_length": case.pin.engaged_length,
+        "tooth_pitch": teeth.pitch_m,
+        "tooth_backlash": teeth.backlash_m,
+        "tip_angle": teeth.tip_angle_rad,
+        "impact_radius": teeth.impact_radius_m,
+        "tooth_offset_at_meshing": initial_tooth_offset(case, teeth.pitch_m),
+    }
+
+
 def gearshift_outputs(parts: GearshiftParts):
     """The result series and constants of a gearshift model: ``(outputs, values)``.
 
@@ -202,6 +219,15 @@ def gearshift_outputs(parts: GearshiftParts):
             "sliding speed of every pin node on the groove, shape (N, all nodes)",
         ),
         OutputSeries("cam_angle_in_rise", "rad", rise_angle),
+        *(
+            OutputSeries(
+                f"pin_w_{node}",
+                "m",
+                lambda h, dof=dof: h.positions[:, dof],
+                f"axial displacement of pin node {node} (0: the fork end; the animation draws the pin's bending)",
+            )
+            for node, dof in enumerate(pin.w_dofs)
+        ),
     ]
     if parts.case.cam.drive == "motor":
         outputs.append(OutputSeries("motor_torque", "N m", lambda h: cam.torque(cam_speed(h))))
@@ -215,6 +241,7 @@ def gearshift_outputs(parts: GearshiftParts):
             "speed_difference", "rad/s", float(parts.speed_difference), "gear minus sleeve speed before the shift"
         ),
         OutputValue("reflected_inertia", "kg m^2", float(parts.gear_inertia)),
+        OutputValue("geometry", "m, rad", _schematic_geometry(parts), "sizes of the animation's schematic"),
     ) + tuple(
         OutputValue(key, GROOVE_KINEMATICS_UNITS[key], value, "exact kinematics of the groove law")
         for key, value in kinematics.items()

@@ -22,7 +22,7 @@ import numpy as np
 from ..physics import dog_teeth
 from .phases import Constraint, Event, Phase, hold
 
-__all__ = ["MeshingState", "meshing_phases", "add_cam_failures", "STRIKE"]
+__all__ = ["MeshingState", "meshing_phases", "add_cam_failures", "initial_tooth_offset", "STRIKE"]
 
 _STICK_SPEED_M_S = 1e-3  # a strike slower than this becomes sliding along the flank
 #: name of the strike event in the phase log and the event log
@@ -50,7 +50,8 @@ class MeshingState:
     tooth_offset: float | None = None
 
 
-def _initial_tooth_offset(case, pitch: float) -> float:
+def initial_tooth_offset(case, pitch: float) -> float:
+    """Offset [m] of the sleeve tip from the nearest gear tip on the first entry of ``III`` (``initial_offset``)."""
     teeth = case.dog_teeth
     if teeth.initial_offset == "face_to_face":
         return 1e-4 * pitch  # the seed's worst case: tips meet, the strike goes to one flank
@@ -129,7 +130,7 @@ def meshing_phases(parts, marks: MeshingState, force_function, jacobian_function
     def on_entry(state):
         if marks.tooth_offset is None:
             angle = float(state.q @ parts.relative_angle_row)
-            marks.tooth_offset = _initial_tooth_offset(case, parts.teeth.pitch_m) + parts.teeth.impact_radius_m * angle
+            marks.tooth_offset = initial_tooth_offset(case, parts.teeth.pitch_m) + parts.teeth.impact_radius_m * angle
 
     clash = Event(
         "tooth clash",

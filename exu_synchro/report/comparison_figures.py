@@ -1,4 +1,4 @@
-"""Figures of gearshift runs and comparisons (matplotlib imported lazily, Agg backend).
+"""Figures of gearshift runs and comparisons (``Figure`` objects on their own Agg canvas, pyplot untouched).
 
 Every function takes results (or the comparison data), draws one figure,
 saves it as PNG when a path is given and returns the figure; the caller closes
@@ -17,7 +17,7 @@ import numpy as np
 
 from ..units import RPM_PER_RAD_S
 from .files import save_figure
-from .run_figures import DPI, decimate, fixed_margins, plain_text
+from .run_figures import DPI, decimate, fixed_margins, new_figure, plain_text
 
 __all__ = [
     "case_colours",
@@ -50,13 +50,21 @@ OVERLAYS = {
 }
 
 
-def _pyplot():
+#: the overlays' y-limits come from each series' running median over this time [s]: the chatter of the
+#: constant-speed groove's velocity steps (a few kHz) stays out of them, a peak of the shift stays in
+ROBUST_WINDOW = 1e-3
+
+
+def _subplots(*grid, figsize, constrained_layout: bool = False, **options):
+    """``(figure, axes)`` like ``pyplot.subplots``, on a figure of its own (:func:`new_figure`)."""
+    figure = new_figure(figsize=figsize, layout="constrained" if constrained_layout else None)
+    return figure, figure.subplots(*grid, **options)
+
+
+def _colour_map(name: str):
     import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return matplotlib.colormaps[name]
 
 
 def _finish(figure, path):
@@ -95,15 +103,16 @@ def _series(result, name: str) -> np.ndarray:
 
 def phase_timeline(results, labels: dict[str, str], path=None):
     """Gantt chart of the phases of every case, dog-teeth strikes marked, durations written in the bars."""
-    plt = _pyplot()
     labels = _plain(labels)
-    figure, axes = plt.subplots(figsize=(11, 0.75 * len(results) + 1.6), constrained_layout=True)
-    cycle = plt.get_cmap("tab20").colors
+    figure, axes = _subplots(figsize=(11, 0.75 * len(results) + 1.6), constrained_layout=True)
+    cycle = _colour_map("tab20").colors
+    others = [name for name in dict.fromkeys(p.name for r in results for p in r.phases) if name not in PHASE_COLOURS]
+    colours = {**PHASE_COLOURS, **{name: cycle[k % len(cycle)] for k, name in enumerate(others)}}
     seen: dict[str, object] = {}
     end = max(result.phases[-1].end for result in results) * 1e3
     for row, result in enumerate(results):
-        for index, phase in enumerate(result.phases):
-            colour = PHASE_COLOURS.get(phase.name, cycle[index % len(cycle)])
+        for phase in result.phases:
+            colour = colours[phase.name]
             start, width = phase.start * 1e3, phase.duration * 1e3
             bar = axes.barh(row, width, left=start, height=0.6, color=colour, edgecolor="0.3", lw=0.6)
             seen.setdefault(phase.name, bar)
@@ -139,13 +148,16 @@ def time_history_overlays(results, labels: dict[str, str], colours: dict[str, st
     All results must be of one kind. The end of synchronization of each case
     is marked by a dotted line in its colour.
     """
-    plt = _pyplot()
     labels = _plain(labels)
     kind = results[0].kind
     panels = OVERLAYS[kind]
     height = 3.0 * len(panels)
-    figure, axes = plt.subplots(
-        len(panels), 1, figsize=(11, height), sharex=True, gridspec_kw=fixed_margins(11, height, top=0.4, hspace=0.1)
+    figure, axes = _subplots(
+        len(panels),
+        1,
+        figsize=(11, height),
+        sharex=True,
+        gridspec_kw=fixed_margins(11, height, right=2.1, top=0.4, hspace=0.1),
     )
     for result in results:
         t_ms = result.time * 1e3
@@ -158,9 +170,10 @@ def time_history_overlays(results, labels: dict[str, str], colours: dict[str, st
                 label=labels[result.name],
             )
             ax.axvline(sync_ms, color=colours[result.name], ls=":", lw=0.9)
-    for ax, (_, ylabel, _) in zip(axes, panels):
+    for ax, (name, ylabel, scale) in zip(axes, panels):
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
+        _robust_limits(ax, results, name, scale, colours)
     axes[0].legend(fontsize=8, ncol=min(len(results), 5), loc="best")
     axes[-1].set_xlabel("time from the start of the shift [ms]")
     what = (
@@ -168,16 +181,43 @@ def time_history_overlays(results, labels: dict[str, str], colours: dict[str, st
         if kind == "gearshift"
         else "sleeve displacement, slip speed, shift force"
     )
-    axes[0].set_title(f"Time histories overlaid: {what} (dotted: end of synchronization)", fontsize=10)
+    axes[0].set_title(
+        f"Time histories overlaid: {what} (dotted: end of synchronization);\n"
+        "y-limits of the running median (the start-up chatter clipped), the full range at the right",
+        fontsize=9,
+    )
     return _finish(figure, path)
+
+
+def _robust_limits(ax, results, name: str, scale: float, colours: dict[str, str]) -> None:
+    """y-limits from the running median of each series; the full range in a panel at the right when they clip."""
+    from scipy.ndimage import median_filter
+
+    smooth, full = [], []
+    for result in results:
+        values = _series(result, name) * scale
+        step = float(np.median(np.diff(result.time))) or ROBUST_WINDOW
+        smooth.append(median_filter(values, size=max(1, int(ROBUST_WINDOW / step)) | 1, mode="nearest"))
+        full.append(values)
+    smooth_values, all_values = np.concatenate(smooth), np.concatenate(full)
+    low, high = float(smooth_values.min()), float(smooth_values.max())
+    pad = 0.08 * (high - low) or 0.05 * max(abs(high), 1e-12)
+    ax.set_ylim(low - pad, high + pad)
+    if all_values.min() >= low - pad and all_values.max() <= high + pad:
+        return
+    inset = ax.inset_axes((1.03, 0.08, 0.17, 0.84))
+    for result, values in zip(results, full):
+        inset.plot(*decimate(result.time * 1e3, values, 200), color=colours[result.name], lw=0.7)
+    inset.set_title("full range", fontsize=7, pad=2)
+    inset.tick_params(labelsize=6)
+    inset.grid(alpha=0.3)
 
 
 def pin_load_heat_map(results, labels: dict[str, str], path=None):
     """Node load over pin node x time, one panel per case on a shared colour scale, phases marked."""
-    plt = _pyplot()
     labels = _plain(labels)
     height = 2.3 * len(results) + 0.8
-    figure, axes = plt.subplots(
+    figure, axes = _subplots(
         len(results), 1, figsize=(11, height), sharex=True, squeeze=False, gridspec_kw=fixed_margins(11, height)
     )
     peak = max(float(np.max(result.node_loads)) for result in results)
@@ -192,30 +232,31 @@ def pin_load_heat_map(results, labels: dict[str, str], path=None):
             positions_mm,
             loads[keep].T,
             shading="nearest",
-            cmap="magma",
+            cmap="YlOrRd",
             vmin=0.0,
             vmax=peak,
             rasterized=True,
         )
         for phase in result.phases[1:]:
-            ax.axvline(phase.start * 1e3, color="white", ls="--", lw=0.8)
+            ax.axvline(phase.start * 1e3, color="0.2", ls="--", lw=0.8)
         for phase in result.phases:
             ax.text(
                 (phase.start + 0.5 * phase.duration) * 1e3,
                 positions_mm[-1],
                 phase.name,
-                color="white",
+                color="0.1",
                 ha="center",
                 va="top",
                 fontsize=8,
             )
-        ax.set_facecolor("0.85")  # no data after this case meshed
+        ax.set_facecolor("0.55")  # no data after this case meshed
         ax.set_ylabel("pin node [mm]")
         ax.set_title(f"{labels[result.name]}: peak node load {loads.max():.0f} N", fontsize=9, loc="left")
     axes[-1, 0].set_xlabel("time from the start of the shift [ms]")
     figure.colorbar(image, ax=axes[:, 0], label="node load (drive + return flank) [N]", shrink=0.9)
     figure.suptitle(
-        "Load over the pin nodes and time (node position from the groove entrance; grey: after meshing)", fontsize=10
+        "Load over the pin nodes and time (node position from the groove entrance; dark grey: after meshing)",
+        fontsize=10,
     )
     return _finish(figure, path)
 
@@ -227,17 +268,16 @@ def pin_wear_vs_node(wears, labels: dict[str, str], path=None, angle_step_deg: f
     is the cumulative wear up to the cam angle over the largest final node
     wear among all cases, so panels compare directly.
     """
-    plt = _pyplot()
     labels = _plain(labels)
     names = list(wears)
     columns = min(3, len(names))
     rows = int(np.ceil(len(names) / columns))
     width, height = 4.2 * columns, 3.4 * rows + 0.6
-    figure, axes = plt.subplots(
+    figure, axes = _subplots(
         rows, columns, figsize=(width, height), sharey=True, squeeze=False, gridspec_kw=fixed_margins(width, height)
     )
     reference = max(float(wear.pin.max()) for wear in wears.values()) or 1.0
-    colour_map = plt.get_cmap("viridis")
+    colour_map = _colour_map("viridis")
     for ax, name in zip(axes.ravel(), names):
         wear = wears[name]
         angles_deg = np.degrees(wear.cam_angle)
@@ -268,9 +308,8 @@ def pin_wear_vs_node(wears, labels: dict[str, str], path=None, angle_step_deg: f
 
 def groove_wear_vs_angle(wears, labels: dict[str, str], colours: dict[str, str], path=None):
     """Seed 003 Fig. 13: groove wear per degree vs groove angle, all cases on one scale."""
-    plt = _pyplot()
     labels = _plain(labels)
-    figure, axes = plt.subplots(figsize=(11, 4.4), gridspec_kw=fixed_margins(11, 4.4, top=0.45))
+    figure, axes = _subplots(figsize=(11, 4.4), gridspec_kw=fixed_margins(11, 4.4, top=0.45))
     reference = max(float(wear.groove_density.max()) for wear in wears.values()) or 1.0
     for name, wear in wears.items():
         density = 100.0 * wear.groove_density / reference
@@ -305,13 +344,10 @@ def metrics_relative_to_reference(
     bar end); the text is green where the case is better than the reference,
     red where it is worse.
     """
-    plt = _pyplot()
     labels = _plain(labels)
     rows = [row for row in verdict_rows if row["values"].get(reference) not in (None, 0.0) and len(row["values"]) > 1]
     others = [name for name in labels if name != reference]
-    figure, axes = plt.subplots(
-        figsize=(11, 0.34 * len(rows) * max(1, len(others)) ** 0.6 + 1.4), constrained_layout=True
-    )
+    figure, axes = _subplots(figsize=(11, 0.34 * len(rows) * max(1, len(others)) ** 0.6 + 1.4), constrained_layout=True)
     height = 0.8 / max(1, len(others))
     for k, name in enumerate(others):
         for i, row in enumerate(rows):
@@ -352,11 +388,10 @@ def metrics_relative_to_reference(
 
 def duty_cycle_wear(tracks_by_case, labels: dict[str, str], colours: dict[str, str], basis: str, path=None):
     """Wear accumulated over the duty cycle per engaged gear: pin along its length, groove along the rise."""
-    plt = _pyplot()
     labels, basis = _plain(labels), plain_text(basis)
     gears = sorted({gear for tracks in tracks_by_case.values() for gear in tracks})
     height = 2.4 * len(gears) + 0.8
-    figure, axes = plt.subplots(
+    figure, axes = _subplots(
         len(gears), 2, figsize=(11, height), squeeze=False, gridspec_kw=fixed_margins(11, height, left=0.9, wspace=0.3)
     )
     for row, gear in enumerate(gears):
@@ -390,11 +425,10 @@ def duty_cycle_shares(
     duty_cases: dict[str, dict], labels: dict[str, str], colours: dict[str, str], basis: str, path=None
 ):
     """Grouped bars: how much each scheduled shift contributes to the duty-cycle wear of every case."""
-    plt = _pyplot()
     labels, basis = _plain(labels), plain_text(basis)
     names = [name for name, data in duty_cases.items() if data["status"] == "ok"]
     shifts = [entry["shift"] for entry in duty_cases[names[0]]["per_shift"]]
-    figure, axes = plt.subplots(figsize=(11, 4.2), constrained_layout=True)
+    figure, axes = _subplots(figsize=(11, 4.2), constrained_layout=True)
     width = 0.8 / len(names)
     for k, name in enumerate(names):
         contributions = [entry["contribution"] for entry in duty_cases[name]["per_shift"]]
@@ -412,8 +446,3 @@ def duty_cycle_shares(
     axes.legend(fontsize=8)
     axes.set_title(f"Contribution of each shift to the duty-cycle wear (counts {basis})", fontsize=10)
     return _finish(figure, path)
-
-
-def close(figure) -> None:
-    """Release a figure."""
-    _pyplot().close(figure)

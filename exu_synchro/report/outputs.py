@@ -40,15 +40,20 @@ def comparison_folder(out_dir):
         yield out
 
 
-def write_outputs(comparison, out_dir, schedule=None, report: bool = True, figures: bool = True) -> dict[str, Path]:
-    """Write the report (optionally, with or without its figures) and then comparison.json; list every file."""
+def write_outputs(
+    comparison, out_dir, schedule=None, report: bool = True, figures: bool = True, settings=None
+) -> dict[str, Path]:
+    """Write the report (optionally, with or without its figures) and then comparison.json; list every file.
+
+    ``settings`` (:class:`~exu_synchro.report.settings.ReportSettings`, optional) is passed to the report.
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = {}
     for run in comparison.good:
         files.update({f"{run.label}/{key}": path for key, path in run.files.items()})
     if report and comparison.good:
-        files.update(write_report(comparison, out, schedule, figures))
+        files.update(write_report(comparison, out, schedule, figures, settings))
     files["comparison"] = out / COMPARISON_FILE
     with atomic_write(files["comparison"], "w") as handle:
         handle.write(json.dumps(comparison.data, indent=2) + "\n")

@@ -1,4 +1,9 @@
-"""Figures of a run (matplotlib imported lazily, Agg backend, no display needed).
+"""Figures of a run: matplotlib ``Figure`` objects on their own Agg canvas, returned to the caller.
+
+The figures never touch pyplot's state or the user's backend (no
+``matplotlib.use``): :func:`new_figure` builds a ``Figure`` with an Agg canvas
+of its own, so a notebook keeps its inline display and ``plt.show()`` its
+window, and the returned figure shows itself in a notebook cell.
 
 Saving is kept quick: a series is drawn decimated to its extrema per pixel
 column (:func:`decimate`; the saved data are never touched), and the layout is
@@ -16,6 +21,7 @@ from ..units import RPM_PER_RAD_S
 from .files import save_figure
 
 __all__ = [
+    "new_figure",
     "plot_result",
     "plot_gearshift",
     "plot_synchronizer",
@@ -32,13 +38,14 @@ DPI = 110
 RUN_FIGURES = {"performance": "performance.png"}
 
 
-def _pyplot():
-    import matplotlib
+def new_figure(**options):
+    """A matplotlib ``Figure`` (``options`` as for ``Figure``) on an Agg canvas of its own, unknown to pyplot."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    figure = Figure(**options)
+    FigureCanvasAgg(figure)
+    return figure
 
 
 def plain_text(text) -> str:
@@ -143,18 +150,18 @@ def plot_result(result, path=None):
 
 def plot_gearshift(result, path=None):
     """Gear shift: pin speed with phases I-III, sleeve travel, pin contact force, node loads (seed 003 Figs. 9-12)."""
-    plt = _pyplot()
     t_ms = result.time * 1e3
     s = result.series
     m = result.metrics
     motor_driven = "motor_torque" in s
     if motor_driven:
-        figure = plt.figure(figsize=(12, 11))
+        figure = new_figure(figsize=(12, 11))
         grid = figure.add_gridspec(3, 2, height_ratios=(1.0, 1.0, 0.8), **fixed_margins(12, 11, right=0.8))
         axes = np.array([[figure.add_subplot(grid[row, column]) for column in range(2)] for row in range(2)])
         _plot_cam_drive(figure.add_subplot(grid[2, :]), result)
     else:
-        figure, axes = plt.subplots(2, 2, figsize=(12, 8), gridspec_kw=fixed_margins(12, 8))
+        figure = new_figure(figsize=(12, 8))
+        axes = figure.subplots(2, 2, gridspec_kw=fixed_margins(12, 8))
     speed, travel, force, loads = axes.ravel()
     _line(speed, t_ms, s["pin_speed"], label="pin (groove entrance)")
     _line(speed, t_ms, s["sleeve_speed"], label="sleeve", ls="--")
@@ -165,12 +172,18 @@ def plot_gearshift(result, path=None):
     for impact in m["impacts"]:
         travel.axvline(impact["time"] * 1e3, color="tab:red", lw=0.6)
     sync = next(p for p in result.phases if p.name == "II")
-    window = (result.time >= sync.start - 5e-3) & (result.time <= sync.start + 10e-3)
-    _line(force, t_ms[window], s["pin_contact_force"][window], label="pin contact force")
-    _line(force, t_ms[window], s["fork_force"][window], label="fork force on the sleeve", ls="--")
+    _line(force, t_ms, s["pin_contact_force"], label="pin contact force")
+    _line(force, t_ms, s["fork_force"], label="fork force on the sleeve", ls="--")
     force.axvline(sync.start * 1e3, color="k", lw=0.6)
     force.set_ylabel("force [N]")
-    force.set_title("around the start of synchronization (ring contact)", fontsize=9)
+    force.set_title(f"whole shift; peak fork force {m['peak_shift_force']:.0f} N (inset: ring contact)", fontsize=9)
+    window = (result.time >= sync.start - 5e-3) & (result.time <= sync.start + 10e-3)
+    inset = force.inset_axes((0.05, 0.5, 0.38, 0.42))
+    inset.plot(t_ms[window], s["pin_contact_force"][window], lw=0.8)
+    inset.plot(t_ms[window], s["fork_force"][window], lw=0.8, ls="--")
+    inset.axvline(sync.start * 1e3, color="k", lw=0.6)
+    inset.tick_params(labelsize=6)
+    inset.grid(alpha=0.3)
     node_loads = result.node_loads
     positions_mm = result.node_positions * 1e3
     for fraction in (0.25, 0.5, 0.75, 1.0):
@@ -230,10 +243,10 @@ def _plot_cam_drive(axes, result):
 
 def plot_synchronizer(result, path=None):
     """Performance diagram (like seed 000 Fig. 29): speeds, forces, displacements, torques vs time."""
-    plt = _pyplot()
     t_ms = result.time * 1e3
     s = result.series
-    figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True, gridspec_kw=fixed_margins(9, 10))
+    figure = new_figure(figsize=(9, 10))
+    axes = figure.subplots(4, 1, sharex=True, gridspec_kw=fixed_margins(9, 10))
     _line(axes[0], t_ms, s["omega_s"] * RPM_PER_RAD_S, label="sleeve")
     _line(axes[0], t_ms, s["omega_r"] * RPM_PER_RAD_S, label="ring", ls="--")
     _line(axes[0], t_ms, s["omega_g"] * RPM_PER_RAD_S, label="gear")
@@ -266,8 +279,6 @@ def plot_synchronizer(result, path=None):
 
 def save_figures(result, out_dir) -> dict[str, Path]:
     """Write the run's figures (:data:`RUN_FIGURES`) as PNG into ``out_dir``; returns name -> path."""
-    plt = _pyplot()
     path = Path(out_dir) / RUN_FIGURES["performance"]
-    figure = plot_result(result, path)
-    plt.close(figure)
+    plot_result(result, path)
     return {"performance": path}

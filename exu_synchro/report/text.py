@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 __all__ = ["short_labels", "verdict_table", "verdict_sentence", "format_value"]
@@ -34,27 +35,53 @@ def verdict_table(comparison: dict) -> str:
 
 
 def verdict_sentence(row: dict, labels: dict[str, str] | None = None) -> str:
-    """``cycloidal by 6.5 % (7.211 ms) over constant_speed``, or the tie / single-case wording."""
+    """``cycloidal ~ harmonic best by 6.5 % (7.211 ms) over polynomial_345; worst: constant_speed``.
+
+    Or the tie, single-case and refused wordings (:func:`exu_synchro.comparison.verdicts.verdicts`).
+    """
     labels = labels or {}
-    winner = labels.get(row["winner"], row["winner"])
+
+    def names(cases) -> str:
+        return " ~ ".join(labels.get(name, name) for name in cases)
+
+    if row.get("refused"):
+        return row["refused"]
     if row["runner_up"] is None:
-        return f"{winner} (only case)"
-    runner = labels.get(row["runner_up"], row["runner_up"])
-    amount = f"{format_value(row['margin'])} {row['unit']}"
-    percent = f"{row['margin_percent']:.1f} %" if row["margin_percent"] is not None else amount
+        return f"{names([row['winner']])} (only case)"
+    tolerance = f"{row['tolerance_percent']:g} %"
+    if row.get("integrator_spread_percent") is not None:
+        tolerance += " (with the integrator spread)"
     if row["tie"]:
-        tied = " ~ ".join(labels.get(name, name) for name in row["tied"])
-        return f"tie within {row['tolerance_percent']:g} %: {tied} (runner-up {percent})"
-    return f"{winner} by {percent} ({amount}) over {runner}"
+        return f"tie within {tolerance}: {names(row['tied'])} (spread {row['spread_percent']:.1f} %)"
+    amount = f"{format_value(row['margin'])} {row['unit']}"
+    sentence = (
+        f"best: {names(row['best'])} by {row['margin_percent']:.1f} % ({amount}) over {names([row['runner_up']])}"
+    )
+    return sentence + f"; worst: {names(row['worst_cases'])}"
 
 
-def format_value(value) -> str:
-    """Four significant digits (scientific below 1e-3 and from 1e5); ``-`` for None."""
+def format_value(value, digits: int = 4) -> str:
+    """Engineering format: ``digits`` significant digits, plain from 1e-3 to 1e5, else ``12.5e6``, ``-`` for None.
+
+    The exponent of the engineering form is a multiple of three (``200e3``, ``100e-9``), trailing
+    zeros are dropped (``0.05``, ``140``), so a value never reads ``100000000.0``.
+    """
     if value is None:
         return "-"
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return str(value)
     if value == 0.0:
         return "0"
-    magnitude = abs(value)
-    if magnitude >= 1e5 or magnitude < 1e-3:
-        return f"{value:.3e}"
-    return f"{value:.4g}"
+    if not math.isfinite(value):
+        return str(value)
+    rounded = float(f"{value:.{digits - 1}e}")
+    exponent = math.floor(math.log10(abs(rounded)))
+    if -3 <= exponent < 5:
+        return _trimmed(f"{rounded:.{max(0, digits - 1 - exponent)}f}")
+    third = 3 * math.floor(exponent / 3)
+    mantissa = _trimmed(f"{rounded / 10.0**third:.{max(0, digits - 1 - (exponent - third))}f}")
+    return f"{mantissa}e{third}"
+
+
+def _trimmed(text: str) -> str:
+    return text.rstrip("0").rstrip(".") if "." in text else text

@@ -10,10 +10,10 @@ from ..models.gearshift import GROOVE_KINEMATICS_UNITS
 from ..models.meshing import STRIKE
 from ..solvers.history import RawHistory
 from .energy import energy_balance_error
-from .result import GearshiftResult, PhaseInterval, evaluate_outputs, trapezoid_integral
+from .result import GearshiftResult, PhaseInterval, RunSeries, evaluate_outputs, trapezoid_integral
 from .wear import ShiftWear
 
-__all__ = ["gearshift_result", "PER_SAMPLE_ROWS"]
+__all__ = ["gearshift_result", "gearshift_series", "PER_SAMPLE_ROWS"]
 
 #: declared series with a row per sample (arrays of shape (N, k)): typed fields of the result, not columns
 PER_SAMPLE_ROWS = ("node_loads", "pin_line_loads", "pin_sliding_speeds")
@@ -49,9 +49,8 @@ def _motor_metrics(cam_angle, cam_speed, seed_phase, works) -> dict:
     }
 
 
-def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:
-    """Named series, pin node loads, wear and the summary metrics of a gearshift run."""
-    t = history.time
+def gearshift_series(model, history: RawHistory) -> RunSeries:
+    """The declared series, the reported and the engine phase at every sample, the reported phases, the pin rows."""
     declared = evaluate_outputs(model, history)
     rows = {name: declared.pop(name) for name in PER_SAMPLE_ROWS}
     units = {output.name: output.unit for output in model.outputs if output.name not in PER_SAMPLE_ROWS}
@@ -60,7 +59,14 @@ def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:
     series["phase"] = np.array([model.report_phase(p) for p in engine_phase])
     series["engine_phase"] = engine_phase
     units.update(phase="-", engine_phase="-")
-    phases = _reported_phases(model, history)
+    return RunSeries(series, units, _reported_phases(model, history), rows)
+
+
+def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:
+    """Named series, pin node loads, wear and the summary metrics of a gearshift run."""
+    t = history.time
+    run = gearshift_series(model, history)
+    series, phases, rows = run.series, run.phases, run.rows
     node_loads = rows["node_loads"]
     contact = series["pin_contact_force"]
     engaged = model.value("engaged_nodes")
@@ -99,6 +105,7 @@ def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:
             np.max(np.abs(contact[(t >= synchronization.start) & (t <= synchronization.start + 2e-3)]))
         ),
         "pin_node_positions": model.value("node_positions"),
+        "geometry": model.value("geometry"),
         "pin_node_peak_loads": node_loads.max(axis=0),
         "wear_pin": wear.normalised(pin_wear),
         "wear_pin_uniformity": wear.uniformity_index(pin_wear)[0],
@@ -129,7 +136,7 @@ def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:
         history.integrator,
         t,
         series,
-        units,
+        run.units,
         phases,
         metrics,
         history,

@@ -1,24 +1,41 @@
-"""Result objects: named arrays, the phase log, the summary, CSV and plots.
+"""Result objects: named arrays, the phase log, the summary, tables (CSV, DataFrame, Parquet) and plots.
 
 A result is made from the history of a run and the series its model
 declared (:class:`~exu_synchro.models.phases.OutputSeries`); it carries the
 validated case and, for a gearshift, the pin loads and the wear as typed
-fields, so that comparisons and reports need nothing else.
+fields, so that comparisons and reports need nothing else. A run that failed
+leaves a result too, on its :class:`~exu_synchro.solvers.SimulationError`: the
+series up to the failure, ``status`` ``"failed"`` and the ``failure``, no metrics.
 """
 
 from __future__ import annotations
 
 import csv
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..report.files import atomic_write
 from ..report.run_figures import RUN_FIGURES, plot_result, save_figures
+from .display import result_html, result_repr
+from .provenance import provenance
+from .tables import column_units, csv_header, to_dataframe, write_parquet
 
-__all__ = ["ShiftResult", "GearshiftResult", "PhaseInterval", "trapezoid_integral", "plain", "evaluate_outputs"]
+__all__ = [
+    "ShiftResult",
+    "GearshiftResult",
+    "PhaseInterval",
+    "RunSeries",
+    "trapezoid_integral",
+    "plain",
+    "evaluate_outputs",
+    "TIMESERIES_PARQUET",
+]
+
+#: the Parquet copy of timeseries.csv that ``save(..., parquet=True)`` writes
+TIMESERIES_PARQUET = "timeseries.parquet"
 
 
 @dataclass(frozen=True)
@@ -35,7 +52,21 @@ class PhaseInterval:
         return self.end - self.start
 
 
-@dataclass
+@dataclass(frozen=True)
+class RunSeries:
+    """The series of a run as a result holds them: the columns, their units, the reported phases, per-sample rows.
+
+    ``rows`` are series of shape (N, k) (a gearshift's pin node loads), kept
+    as typed fields of the result rather than columns.
+    """
+
+    series: dict[str, np.ndarray]
+    units: dict[str, str]
+    phases: list[PhaseInterval]
+    rows: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+@dataclass(repr=False)
 class ShiftResult:
     """Result of one run.
 
@@ -51,11 +82,19 @@ class ShiftResult:
     units : dict of name -> str
     phases : list of PhaseInterval
     metrics : dict
-        The scalar results written to summary.json (DESIGN contract keys and more).
+        The scalar results written to summary.json (DESIGN contract keys and
+        more); empty for a failed run.
     history : RawHistory or None
         The integrator's raw history (dropped when results travel between processes).
     coordinate_names : tuple of str
         Names of the model's generalized coordinates (the columns of the history).
+    failure : dict or None
+        ``{"phase", "time", "reason"}`` of a run that failed (its series end
+        there); None for a run that succeeded.
+    command : str or None
+        The command that reproduces the run, recorded in summary.json (set by
+        :func:`~exu_synchro.simulate` when the case is a file run unchanged,
+        else None; ``save(..., command=...)`` records another).
     """
 
     case: object
@@ -67,10 +106,23 @@ class ShiftResult:
     metrics: dict[str, object]
     history: object | None = None
     coordinate_names: tuple = ()
+    failure: dict | None = None
+    command: str | None = None
 
     @property
     def kind(self) -> str:
         return self.case.kind
+
+    @property
+    def status(self) -> str:
+        """``"ok"``, or ``"failed"`` for the partial result of a failed run."""
+        return "ok" if self.failure is None else "failed"
+
+    def __repr__(self) -> str:
+        return result_repr(self)
+
+    def _repr_html_(self) -> str:
+        return result_html(self)
 
     @property
     def name(self) -> str:
@@ -90,15 +142,22 @@ class ShiftResult:
         return durations
 
     def summary(self) -> dict[str, object]:
-        """The summary.json content: DESIGN contract keys first, then extra metrics."""
-        summary = {
-            "kind": self.kind,
-            "case": self.name,
-            "integrator": self.integrator,
-            "phases": [{"name": p.name, "start": p.start, "end": p.end, "end_event": p.end_event} for p in self.phases],
-        }
+        """The outcome of the run: DESIGN contract keys first, the status (and failure), then extra metrics.
+
+        summary.json holds this and the ``provenance`` block (:meth:`save_summary`).
+        """
+        summary = {"kind": self.kind, "case": self.name, "integrator": self.integrator, "status": self.status}
+        if self.failure is not None:
+            summary["failure"] = self.failure
+        summary["phases"] = [
+            {"name": p.name, "start": p.start, "end": p.end, "end_event": p.end_event} for p in self.phases
+        ]
         summary.update(self.metrics)
         return plain(summary)
+
+    def summary_file(self, command: str | None = None) -> dict[str, object]:
+        """What summary.json holds: :meth:`summary` and its ``provenance`` (``command`` or :attr:`command`)."""
+        return {**self.summary(), "provenance": provenance(self.case, command or self.command)}
 
     def phase_table(self) -> str:
         """Plain-text table of the phases (name, start, duration in ms, ending event)."""
@@ -120,7 +179,7 @@ class ShiftResult:
         names = list(self.series)
         with atomic_write(path, "w", newline="") as handle:
             writer = csv.writer(handle)
-            writer.writerow(["t [s]"] + [f"{name} [{self.units.get(name, '-')}]" for name in names])
+            writer.writerow([csv_header(name, unit) for name, unit in column_units(self).items()])
             for i, t in enumerate(self.time):
                 row = [f"{t:.9g}"]
                 for name in names:
@@ -129,34 +188,62 @@ class ShiftResult:
                 writer.writerow(row)
         return path
 
-    def save_summary(self, path) -> Path:
-        """Write :meth:`summary` as JSON, atomically."""
+    def to_dataframe(self):
+        """The time series as a :class:`pandas.DataFrame`: column ``t`` [s], then every series.
+
+        The columns are those of timeseries.csv without the units, which are
+        in ``frame.attrs["units"]`` (:mod:`exu_synchro.results.tables`;
+        :func:`~exu_synchro.results.read_timeseries` reads the CSV back so).
+        """
+        return to_dataframe(self)
+
+    def save_parquet(self, path, command: str | None = None) -> Path:
+        """Write the time series to a Parquet file (units in the fields' metadata, summary.json in the file's)."""
+        return write_parquet(self, path, self.summary_file(command))
+
+    def save_summary(self, path, command: str | None = None) -> Path:
+        """Write :meth:`summary_file` as JSON, atomically."""
         path = Path(path)
         with atomic_write(path, "w") as handle:
-            handle.write(json.dumps(self.summary(), indent=2) + "\n")
+            handle.write(json.dumps(self.summary_file(command), indent=2) + "\n")
         return path
 
     def plot(self, path: str | None = None):
         """Performance diagram of the run (matplotlib figure; saved when ``path`` is given)."""
         return plot_result(self, path)
 
-    def save(self, out_dir, figures: bool = True) -> dict[str, Path]:
-        """Write timeseries.csv, the figures (unless ``figures`` is false) and, last, summary.json into ``out_dir``.
+    def save(self, out_dir, figures: bool = True, parquet: bool = False, command: str | None = None) -> dict[str, Path]:
+        """Write timeseries.csv, the figures, timeseries.parquet and, last, summary.json into ``out_dir``.
 
         Every file is written atomically and an earlier summary.json is removed
         first, so a summary.json in the folder means the other files are
         complete and of the same run.
+
+        Parameters
+        ----------
+        out_dir : str or Path
+        figures : bool
+            Draw the figures (never for a failed run, whose series end early).
+        parquet : bool
+            Also write the series as timeseries.parquet (:meth:`save_parquet`).
+        command : str, optional
+            The command that made the run, recorded in the provenance
+            (default :attr:`command`); the command line passes its own,
+            ``--set`` overrides included.
         """
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         (out / "summary.json").unlink(missing_ok=True)
         files = {"timeseries": self.to_csv(out / "timeseries.csv")}
-        if figures:
+        if figures and self.failure is None:
             files.update(save_figures(self, out))
         else:  # figures of an earlier run would not match these files
             for name in RUN_FIGURES.values():
                 (out / name).unlink(missing_ok=True)
-        files["summary"] = self.save_summary(out / "summary.json")
+        (out / TIMESERIES_PARQUET).unlink(missing_ok=True)
+        if parquet:
+            files["parquet"] = self.save_parquet(out / TIMESERIES_PARQUET, command)
+        files["summary"] = self.save_summary(out / "summary.json", command)
         return files
 
 
@@ -168,7 +255,7 @@ def trapezoid_integral(values, t) -> float:
     return float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(t)))
 
 
-@dataclass
+@dataclass(repr=False)
 class GearshiftResult(ShiftResult):
     """Result of a robotized shift: besides the series, the pin loads and the wear.
 

@@ -4,19 +4,26 @@ from __future__ import annotations
 
 from ..solvers.history import RawHistory
 from .energy import energy_balance_error, kinetic_energy_change
-from .result import PhaseInterval, ShiftResult, evaluate_outputs, trapezoid_integral
+from .result import PhaseInterval, RunSeries, ShiftResult, evaluate_outputs, trapezoid_integral
 
-__all__ = ["synchronizer_result"]
+__all__ = ["synchronizer_result", "synchronizer_series"]
 
 
-def synchronizer_result(case, model, history: RawHistory) -> ShiftResult:
-    """Named series and metrics of a synchronizer run (series as the model declared them)."""
-    t = history.time
+def synchronizer_series(model, history: RawHistory) -> RunSeries:
+    """The series as the model declared them and the phase at every sample; the phases as the history has them."""
     series = evaluate_outputs(model, history)
     series["phase"] = history.phase_names().astype(str)
     units = {output.name: output.unit for output in model.outputs}
     units["phase"] = "-"
     phases = [PhaseInterval(p.name, float(p.start), float(p.end), p.end_event) for p in history.phases]
+    return RunSeries(series, units, phases)
+
+
+def synchronizer_result(case, model, history: RawHistory) -> ShiftResult:
+    """Named series and metrics of a synchronizer run (series as the model declared them)."""
+    t = history.time
+    run = synchronizer_series(model, history)
+    series, phases = run.series, run.phases
     works = history.supplied_work
     sync_events = [p for p in history.phases if p.end_event in ("synchronized", "resynchronized")]
     if sync_events:
@@ -45,5 +52,5 @@ def synchronizer_result(case, model, history: RawHistory) -> ShiftResult:
         "steps": int(history.steps),
     }
     return ShiftResult(
-        case, history.integrator, t, series, units, phases, metrics, history, tuple(model.coordinate_names)
+        case, history.integrator, t, series, run.units, phases, metrics, history, tuple(model.coordinate_names)
     )

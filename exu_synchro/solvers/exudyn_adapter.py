@@ -3,19 +3,15 @@
 :class:`ExudynSystem` realises a :class:`~exu_synchro.models.phases.PhaseModel` as
 
 - one ``NodeGenericODE2`` holding all generalized coordinates,
-- one ``ObjectGenericODE2`` with the constant mass, stiffness and damping
-  matrices (assembled in C++) and, when the model has applied forces, one
-  Python ``forceUserFunction`` that evaluates the current phase's forces,
-- one ``CoordinateVectorConstraint`` per constraint of the catalogue, switched
-  with ``activeConnector`` and driven through its ``offset``,
-- per :class:`~exu_synchro.models.phases.GuideContacts`: a guide coordinate (its own
-  node, not a model coordinate) held on the guide motion by a
-  ``CoordinateConstraint`` whose offset is the motion compiled to an Exudyn
-  symbolic expression, and one ``CoordinateSpringDamperExt`` with limit stops
-  at ``-/+ backlash/2`` per contact (its data node holds the contact state,
-  which Exudyn updates after each Newton solve and iterates on when it
-  changed). So the flank law and the groove motion run in C++: no Python is
-  called per step for them,
+- one ``ObjectGenericODE2`` with the constant mass, stiffness and damping matrices (assembled in C++) and, when
+  the model has applied forces, one Python ``forceUserFunction`` that evaluates the current phase's forces,
+- one ``CoordinateVectorConstraint`` per constraint of the catalogue, switched with ``activeConnector`` and driven
+  through its ``offset``,
+- per :class:`~exu_synchro.models.phases.GuideContacts`: a guide coordinate (its own node, not a model coordinate)
+  held on the guide motion by a ``CoordinateConstraint`` whose offset is the motion compiled to an Exudyn symbolic
+  expression, and one ``CoordinateSpringDamperExt`` with limit stops at ``-/+ backlash/2`` per contact (its data
+  node holds the contact state, which Exudyn updates after each Newton solve and iterates on when it changed). So
+  the flank law and the groove motion run in C++: no Python is called per step for them,
 - per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its
   coordinates (a ``NodePoint``, tied to them by ``CoordinateConstraint`` objects)
   and a ``CartesianSpringDamper`` on the copy whose spring force is the law
@@ -23,44 +19,50 @@
   than six entries abort, so a law of the 40-coordinate body cannot be
   compiled on the body itself), active in the force's phases.
 
-The Python force callback is attached only while the current phase has
-applied forces (``Phase.force`` not ``None``).
+The Python force callback is attached only while the current phase has applied forces (``Phase.force`` not
+``None``). Exudyn's notes printed on import are kept out of the user's output (a setting that changes a run is
+passed on as a warning), and no window is ever opened.
 
-Exudyn's own ``SolveDynamic`` cannot stop at an event, so the adapter exposes
-single steps of its implicit generalized-alpha solver
-(``MainSolverImplicitSecondOrder``) plus save/restore of the full state; the
-event location itself lives in :mod:`exu_synchro.solvers.exudyn_loop`.
+Exudyn's own ``SolveDynamic`` cannot stop at an event, so the adapter exposes single steps of its implicit
+generalized-alpha solver (``MainSolverImplicitSecondOrder``) plus save/restore of the full state; the event location
+itself lives in :mod:`exu_synchro.solvers.exudyn_loop`.
 
 Measured pitfalls of Exudyn 1.13 (docs/gearshift.md, docs/synchronizer.md): the time handed to the solver for a step
-is its end time, so rheonomic offsets are set for ``t + h`` before the step;
-the Jacobian is refreshed at every constraint switch
-(``solverSignalJacobianUpdate``) because modified Newton would otherwise
-converge to a wrong solution. Exudyn's consistent initial accelerations leave
-out the prescribed acceleration of a rheonomic constraint; the guide
-coordinates get theirs written in.
+is its end time, so rheonomic offsets are set for ``t + h`` before the step; the Jacobian is refreshed at every
+constraint switch (``solverSignalJacobianUpdate``) because modified Newton would otherwise converge to a wrong
+solution. Exudyn's consistent initial accelerations leave out the prescribed acceleration of a rheonomic
+constraint; the guide coordinates get theirs written in.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
-import os
+import warnings
 from collections.abc import Sequence
 from types import SimpleNamespace
 from typing import NamedTuple
 
 import numpy as np
 
-os.environ.setdefault("EXUDYN_SUPPRESS_UI_WINDOW_OPEN", "1")
+from ..models.phases import StepState, hold
+from .history import SimulationError
+from .settings import SolverSettings
 
-import exudyn as exu  # noqa: E402
-import exudyn.itemInterface as items  # noqa: E402
-from exudyn.advancedUtilities import CreateSymbolicUserFunction  # noqa: E402
-
-from ..models.phases import StepState, hold  # noqa: E402
-from .history import SimulationError  # noqa: E402
-from .settings import SolverSettings  # noqa: E402
+_import_notes = io.StringIO()
+with contextlib.redirect_stdout(_import_notes):
+    import exudyn as exu
+    import exudyn.itemInterface as items
+    from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 __all__ = ["ExudynSystem", "SolverSettings"]
+
+# EXUDYN_SUPPRESS_UI_WINDOW_OPEN's effect without its note and its switch of the user's matplotlib backend to Agg
+exu.special.userInterface.SuppressAll(True)
+for _note in _import_notes.getvalue().splitlines():
+    if _note.strip() and "EXUDYN_SUPPRESS_UI_WINDOW_OPEN" not in _note:
+        warnings.warn(f"Exudyn: {_note.strip().removeprefix('NOTE: ')}", stacklevel=1)
 
 
 def _symbolic_real(value):

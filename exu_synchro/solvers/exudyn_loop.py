@@ -18,6 +18,7 @@ import numpy as np
 from ..models.phases import PhaseModel, StepState
 from .exudyn_adapter import ExudynSystem
 from .history import IntegratorStats, RawHistory, Recorder, SimulationError
+from .progress import Progress, throttled
 from .settings import SolverSettings
 from .switching import (
     call_entry_hook,
@@ -34,7 +35,9 @@ from .switching import (
 __all__ = ["integrate_exudyn", "MAX_STEP_HALVINGS"]
 
 
-def integrate_exudyn(model: PhaseModel, settings=None, event_time_tolerance: float = 1e-7) -> RawHistory:
+def integrate_exudyn(
+    model: PhaseModel, settings=None, event_time_tolerance: float = 1e-7, progress: Progress | None = None
+) -> RawHistory:
     """Integrate with Exudyn's generalized-alpha and located events.
 
     Parameters
@@ -43,8 +46,12 @@ def integrate_exudyn(model: PhaseModel, settings=None, event_time_tolerance: flo
     settings : exu_synchro.solvers.settings.SolverSettings, optional
     event_time_tolerance : float
         Width [s] of the time bracket that locates an event.
+    progress : callable, optional
+        ``progress(t, end_time)`` [s], called at most ten times a second
+        (:mod:`exu_synchro.solvers.progress`) from the steps of the main loop.
     """
     settings = settings or SolverSettings()
+    tick = throttled(progress, model.end_time)
     start = time.perf_counter()
     system = ExudynSystem(model, settings)
     recorder = Recorder(model, "exudyn")
@@ -98,7 +105,10 @@ def integrate_exudyn(model: PhaseModel, settings=None, event_time_tolerance: flo
         def observe(t_state, phase=phase, events=events, watch=watch):
             if t_state == watch["t"]:
                 return True  # the first call sees the start state
-            return _accept_step(system, watch, t_state, phase, events, recorder)
+            accepted = _accept_step(system, watch, t_state, phase, events, recorder)
+            if accepted and tick is not None:
+                tick(t_state)
+            return accepted
 
         if settings.ramp_up_halvings and any(ev.action is not None for ev in events):
             _ramp_up(system, watch, settings.step_size, settings.ramp_up_halvings, phase, events, recorder)

@@ -3,28 +3,88 @@
 Both integrators (:mod:`exu_synchro.solvers.exudyn_loop` and
 :mod:`exu_synchro.solvers.radau`) fill a :class:`Recorder` and return the
 same :class:`RawHistory`, so every result can be computed by two independent
-integrators and compared.
+integrators and compared. A run that fails raises :class:`SimulationError`;
+inside :func:`failures_carry_history` the error carries the history recorded up
+to the failure (:attr:`SimulationError.history`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import contextlib
+import contextvars
+import time
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from ..models.phases import PhaseModel, StepState
 
-__all__ = ["SimulationError", "PhaseRecord", "IntegratorStats", "WorkSegment", "RawHistory", "Recorder"]
+__all__ = [
+    "SimulationError",
+    "PhaseRecord",
+    "IntegratorStats",
+    "WorkSegment",
+    "RawHistory",
+    "Recorder",
+    "failures_carry_history",
+    "FAILED_EVENT",
+]
+
+#: the end event of the phase a failed run stopped in (the last phase of a partial history)
+FAILED_EVENT = "run failed"
 
 
 class SimulationError(RuntimeError):
-    """A simulation that failed; names the phase, the time and the likely cause."""
+    """A simulation that failed; names the phase, the time and the likely cause.
+
+    Attributes
+    ----------
+    phase, time, cause
+        Where [s] and why the run failed.
+    history : RawHistory or None
+        The samples recorded up to the failure (set by
+        :func:`failures_carry_history`; None when nothing was recorded).
+    result : ShiftResult or None
+        The series of that history, marked failed (set by
+        :func:`exu_synchro.simulate`; None when there is no history).
+    """
 
     def __init__(self, phase: str, time_s: float, cause: str):
         self.phase = phase
         self.time = time_s
         self.cause = cause
+        self.history = None
+        self.result = None
         super().__init__(f"simulation failed in phase {phase} at t = {time_s * 1e3:.3f} ms: {cause}")
+
+    def __reduce__(self):  # the message is made from the arguments: pickle those (not the partial history)
+        return type(self), (self.phase, self.time, self.cause)
+
+
+#: the recorders made inside the innermost :func:`failures_carry_history` of this thread or task
+_RECORDERS: contextvars.ContextVar[list | None] = contextvars.ContextVar("recorders", default=None)
+
+
+@contextlib.contextmanager
+def failures_carry_history():
+    """A :class:`SimulationError` raised inside gets the history its run recorded up to the failure.
+
+    The history is that of the last :class:`Recorder` made inside the block
+    (one integration: the one that failed), its last phase closed at its last
+    sample with the end event :data:`FAILED_EVENT`; its energy bookkeeping is
+    not integrated (``supplied_work`` empty). An error that already carries a
+    history keeps it.
+    """
+    token = _RECORDERS.set([])
+    try:
+        yield
+    except SimulationError as error:
+        recorders = _RECORDERS.get()
+        if error.history is None and recorders and recorders[-1].time:
+            error.history = recorders[-1].partial_history()
+        raise
+    finally:
+        _RECORDERS.reset(token)
 
 
 @dataclass
@@ -101,6 +161,7 @@ class Recorder:
     def __init__(self, model: PhaseModel, integrator: str):
         self.model = model
         self.integrator = integrator
+        self.started = time.perf_counter()
         self.time: list[float] = []
         self.positions: list[np.ndarray] = []
         self.velocities: list[np.ndarray] = []
@@ -114,6 +175,9 @@ class Recorder:
         self._integral_starts: list[int] = []
         self._has_damping = bool(np.any(model.damping_matrix))
         self._rows = {name: np.asarray(c.row, dtype=float) for name, c in model.constraints.items()}
+        recorders = _RECORDERS.get()
+        if recorders is not None:
+            recorders.append(self)
 
     def _powers(
         self, t: np.ndarray, q: np.ndarray, v: np.ndarray, multipliers: list[dict[str, float]], phase: str
@@ -199,10 +263,29 @@ class Recorder:
         self.impulsive_loss += float(loss)
 
     def history(self, wall_time: float, steps: int, stats: IntegratorStats) -> RawHistory:
-        names = list(self.model.constraints)
-        multipliers = {name: np.array([row.get(name, 0.0) for row in self.multipliers]) for name in names}
+        """The recorded run, its powers integrated (:meth:`supplied_work`)."""
         t, q, v = np.array(self.time), np.array(self.positions), np.array(self.velocities)
         work, segments = self.supplied_work(t, q, v)
+        return self._history((t, q, v), self.phases, wall_time, steps, stats, work, segments)
+
+    def partial_history(self) -> RawHistory:
+        """What was recorded so far, the open phase closed at the last sample with :data:`FAILED_EVENT`.
+
+        The powers are not integrated (the states near a failure may not be
+        finite): ``supplied_work`` and ``work_segments`` are empty; ``steps``
+        counts the samples.
+        """
+        phases = [replace(record) for record in self.phases]
+        if phases and not phases[-1].end_event:
+            phases[-1].end, phases[-1].end_event = self.time[-1], FAILED_EVENT
+        wall_time = time.perf_counter() - self.started
+        samples = np.array(self.time), np.array(self.positions), np.array(self.velocities)
+        return self._history(samples, phases, wall_time, len(self.time), IntegratorStats(), {}, [])
+
+    def _history(self, samples, phases, wall_time, steps, stats, work, segments) -> RawHistory:
+        t, q, v = samples
+        names = list(self.model.constraints)
+        multipliers = {name: np.array([row.get(name, 0.0) for row in self.multipliers]) for name in names}
         return RawHistory(
             integrator=self.integrator,
             coordinate_names=tuple(self.model.coordinate_names),
@@ -211,7 +294,7 @@ class Recorder:
             velocities=v,
             multipliers=multipliers,
             phase_index=np.array(self.phase_index, dtype=int),
-            phases=self.phases,
+            phases=phases,
             impulsive_energy_loss=self.impulsive_loss,
             impulses=self.impulses,
             supplied_work=work,

@@ -17,6 +17,7 @@ from scipy.linalg import null_space
 
 from ..models.phases import PhaseModel, StepState
 from .history import IntegratorStats, RawHistory, Recorder, SimulationError
+from .progress import Progress, throttled
 from .switching import call_entry_hook, check_finite, count_switch, fire, fired_at_entry, project_velocities
 
 __all__ = ["integrate_radau"]
@@ -129,6 +130,23 @@ def _past_the_crossing(event_function, dense_output, t_root: float, y_root: np.n
     return t_now, y_now
 
 
+def _progress_event(tick) -> list:
+    """``[g]`` that hands every accepted step's time to ``tick`` (``[]`` without one).
+
+    scipy evaluates each event function once per accepted step; this one is
+    constant, so it never fires, and it comes after the phase's events, whose
+    indices in ``t_events`` it leaves alone.
+    """
+    if tick is None:
+        return []
+
+    def g(time_now, y):
+        tick(time_now)
+        return 1.0
+
+    return [g]
+
+
 def integrate_radau(
     model: PhaseModel,
     rtol: float = 1e-8,
@@ -137,6 +155,7 @@ def integrate_radau(
     max_step: float = 1e-3,
     output_interval: float = 1e-4,
     record_steps: bool = False,
+    progress: Progress | None = None,
 ) -> RawHistory:
     """Integrate phase by phase with scipy's Radau on the constraint-reduced ODE.
 
@@ -148,7 +167,10 @@ def integrate_radau(
     within a few output intervals (a compliant dog-tooth contact lasts about
     0.5 ms: five samples of its power on the grid leave a trapezoidal error of
     a few 1e-3 of the energy throughput, the step-resolved integral 1e-4).
+    ``progress(t, end_time)`` [s] is called at most ten times a second
+    (:mod:`exu_synchro.solvers.progress`) from the accepted steps.
     """
+    tick = throttled(progress, model.end_time)
     start = time.perf_counter()
     recorder = Recorder(model, "radau")
     q = model.initial_positions.copy()
@@ -198,7 +220,7 @@ def integrate_radau(
                     rtol=rtol,
                     atol=tolerances,
                     max_step=max_step,
-                    events=event_functions,
+                    events=event_functions + _progress_event(tick),
                     dense_output=True,
                     jac=jacobian,
                 )

@@ -10,11 +10,11 @@ report.
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..cases import CaseError, load_case, parse_case, read_case_data
+from ..cases.base import did_you_mean
 from . import analysis
 from .designs import DesignPoint, design_points, nominal_values
 from .engine import Engine, EngineStats
@@ -39,11 +39,6 @@ def _dotted_keys(data, prefix: str = "") -> list[str]:
         else:
             keys.append(key)
     return keys
-
-
-def _did_you_mean(word: str, choices) -> str:
-    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 @dataclass
@@ -129,7 +124,7 @@ class Study:
             raise CaseError(self.source, [("base_case", f"the base case does not run: {row['error']}")])
         missing = [output for output in self.spec.outputs if output not in row]
         if missing:
-            hint = _did_you_mean(missing[0], [key for key in row if key not in ("run_id", "status", "error")])
+            hint = did_you_mean(missing[0], [key for key in row if key not in ("run_id", "status", "error")])
             raise CaseError(self.source, [("outputs", f"{missing[0]!r} is not a summary metric{hint}")])
         return {output: row[output] for output in self.spec.outputs}
 
@@ -259,7 +254,7 @@ def load_study(path) -> Study:
                     [
                         (
                             f"{group}.{index}.key",
-                            f"the base case has no value {factor.key!r}{_did_you_mean(factor.key, known)}",
+                            f"the base case has no value {factor.key!r}{did_you_mean(factor.key, known)}",
                         )
                     ],
                 )

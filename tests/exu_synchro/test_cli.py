@@ -5,7 +5,10 @@ Case files may refuse path-like names on their own; these tests force the names 
 (``model_copy``), as a case built in Python could, so the output layer is tested on its own.
 """
 
+import io
 import json
+import os
+import shlex
 import subprocess
 import sys
 from pathlib import Path
@@ -81,7 +84,8 @@ def test_hostile_names_write_nothing_outside_the_output_folder(tmp_path, monkeyp
     assert len(folders) == 4 and all((folder / "summary.json").is_file() for folder in folders)
     assert {json.loads((f / "summary.json").read_text())["case"] for f in folders} == set(hostile.values())
     page = (work / "out" / "report.html").read_text()
-    assert "<b>bold</b>" not in page and "&lt;b&gt;bold&lt;/b&gt; &quot;quoted&quot; &amp;" in page
+    # the template escapes as markupsafe does (&#34; for a double quote)
+    assert "<b>bold</b>" not in page and "&lt;b&gt;bold&lt;/b&gt; &#34;quoted&#34; &amp;" in page
     runs = [path for path in (work / "out").iterdir() if path.is_dir() and path.name != "cases"]
     assert len(runs) == 2 and all((run / "performance.png").is_file() for run in runs)
 
@@ -142,7 +146,7 @@ time.sleep(60)
 
 
 def test_an_internal_error_is_one_line_with_its_type_and_place(tmp_path, monkeypatch, capsys):
-    def broken(case, integrator):
+    def broken(case, integrator, **options):
         return {}["missing"]
 
     monkeypatch.setattr("exu_synchro.simulation.simulate", broken)
@@ -214,7 +218,9 @@ def test_set_changes_the_case_that_runs(tmp_path, monkeypatch, capsys):
 
     ran, simulate = [], exu_synchro.simulation.simulate
     monkeypatch.setattr(
-        exu_synchro.simulation, "simulate", lambda case, integrator: ran.append(case) or simulate(case, integrator)
+        exu_synchro.simulation,
+        "simulate",
+        lambda case, integrator, **options: ran.append(case) or simulate(case, integrator, **options),
     )
     changes = ["--set", "gear.speed_rpm=650", "--set", "control.problem=A", "--set", "cone.half_angle_deg=6.5"]
     assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "out"), "--no-figures", *changes]) == 0
@@ -249,3 +255,182 @@ def test_a_set_that_is_not_key_value_exits_2(change, capsys):
         main(["run", str(CYCLOIDAL), "--set", change])
     assert stopped.value.code == 2
     assert "argument --set:" in capsys.readouterr().err
+
+
+# -- validate, --version, suggestions, progress line, Exudyn's notes ---------------------------------
+
+#: every shipped file the command line reads: cases (with the duty cycle) and studies
+SHIPPED = sorted(CASES.glob("*.toml")) + sorted((ROOT / "studies").glob("*.toml"))
+#: what a simulation needs and a check does not (a study's validation imports the run store, not the comparison)
+SIMULATION_MODULES = (
+    "exudyn",
+    "matplotlib",
+    "exu_synchro.simulation",
+    "exu_synchro.solvers",
+    "exu_synchro.comparison.comparison",
+)
+
+
+def test_validate_accepts_every_shipped_file_without_importing_the_engine():
+    script = (
+        "import sys\n"
+        "from exu_synchro.cli import main\n"
+        f"code = main(['validate', *{[str(path) for path in SHIPPED]!r}])\n"
+        f"print(code, [name for name in {SIMULATION_MODULES!r} if name in sys.modules])\n"
+    )
+    finished = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    *valid, last = finished.stdout.splitlines()
+    assert last == "0 []", finished.stdout + finished.stderr
+    assert [line.partition(": valid (")[0] for line in valid] == [str(path) for path in SHIPPED]
+    assert {"duty_cycle", "study", "gearshift", "synchronizer"} == {line.split("(")[1].split()[0] for line in valid}
+    assert not [line for line in finished.stderr.splitlines() if line.startswith("error:")]
+
+
+def _misspelt_copy(folder: Path) -> Path:
+    """The shipped 2->3 case with two mistakes: ``cam.speed_rpm`` misspelt and ``fork.mass_kg`` out of range."""
+    bad = _bad_copy(folder)
+    text = bad.read_text()
+    bad.write_text(text.replace("\nspeed_rpm = 140.0", "\nsped_rpm = 140.0", 1))
+    assert bad.read_text() != text
+    return bad
+
+
+def test_validate_prints_every_problem_of_every_file_and_exits_2(tmp_path, capsys, monkeypatch):
+    _refused_before_simulating(monkeypatch)
+    bad = _misspelt_copy(tmp_path)
+    study = tmp_path / "study.toml"  # a study whose base case is the bad file: its problems are found too
+    study.write_text((ROOT / "studies" / "gearshift_2to3_sobol.toml").read_text())
+    study.write_text(
+        "\n".join(
+            f'base_case = "{bad.name}"' if line.startswith("base_case") else line
+            for line in study.read_text().splitlines()
+        )
+    )
+    assert main(["validate", str(bad), str(CYCLOIDAL), str(study)]) == 2
+    captured = capsys.readouterr()
+    errors = [line for line in captured.err.splitlines() if line.startswith("error:")]
+    assert f"error: {bad}: cam.sped_rpm: unknown key (did you mean 'speed_rpm'?)" in errors
+    assert any(line.startswith(f"error: {bad}: fork.mass_kg: must be within") for line in errors)
+    assert any(line.startswith(f"error: {bad.resolve()}: cam.sped_rpm") for line in errors)  # through the study
+    assert errors[-1] == "error: 2 of 3 files are not valid"
+    assert captured.out.splitlines() == [f"{CYCLOIDAL}: valid (gearshift 'robotized_2to3_cycloidal')"]
+
+
+@pytest.mark.parametrize(
+    "change, reason",
+    [
+        ("cam.sped_rpm=3", "cam.sped_rpm: unknown key (did you mean 'speed_rpm'?)"),
+        (
+            "synchronizer.cone.half_angel_deg=6",
+            "synchronizer.cone.half_angel_deg: unknown key (did you mean 'half_angle_deg'?)",
+        ),
+        ("fork.axial_stifness_N_m=1e6", "fork.axial_stifness_N_m: unknown key (did you mean 'axial_stiffness_N_m'?)"),
+    ],
+)
+def test_a_misspelt_key_prints_the_key_meant(change, reason, tmp_path, capsys):
+    assert main(["run", str(CYCLOIDAL), "--set", change, "--out", str(tmp_path / "out")]) == 2
+    assert capsys.readouterr().err.splitlines() == [f"error: {CYCLOIDAL}: {reason}"]
+
+
+def test_version_prints_the_package_and_exudyn_versions(capsys):
+    from importlib import metadata
+
+    import exu_synchro
+
+    with pytest.raises(SystemExit) as stopped:
+        main(["--version"])
+    assert stopped.value.code == 0
+    line = capsys.readouterr().out.strip()
+    assert line.startswith(f"exu-synchro {exu_synchro.__version__} (Exudyn {metadata.version('exudyn')},"), line
+    assert exu_synchro.__version__ == metadata.version("exu-synchro")  # the package's own number is the installed one
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_run_shows_a_progress_line_on_a_terminal_only(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr("exu_synchro.solvers.progress.PROGRESS_INTERVAL", 0.0)  # every step: shown for a short run
+    arguments = ["run", str(SYNCHRONIZER), "--out", str(tmp_path / "out"), "--no-figures"]
+    terminal = _Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    assert main(arguments) == 0
+    shown = terminal.getvalue()
+    lines = shown.split("\r")
+    assert len(lines) > 10 and lines[1].startswith("generic_synchronizer: simulated ")
+    assert lines[1].endswith(" of at most 1000 ms\033[K") and shown.endswith("\r\033[K")  # cleared at the end
+    assert main([*arguments, "--no-progress"]) == 0
+    monkeypatch.setattr(sys, "stderr", sys.__stderr__)
+    assert main(arguments) == 0  # capsys: not a terminal
+    assert "simulated" not in terminal.getvalue()[len(shown) :] + capsys.readouterr().err
+
+
+def test_run_prints_no_exudyn_note_and_passes_on_a_setting_that_changes_the_run(tmp_path):
+    environment = {
+        **os.environ,
+        "EXUDYN_SUPPRESS_UI_WINDOW_OPEN": "1",  # set by the user: its note says nothing about the run
+        "EXUDYN_OUTPUTDIRECTORY": str(tmp_path / "exudyn"),  # it changes where Exudyn writes: said once
+    }
+    command = [sys.executable, "-m", "exu_synchro.cli", "run", str(SYNCHRONIZER), "--out", str(tmp_path / "out")]
+    finished = subprocess.run([*command, "--no-figures"], capture_output=True, text=True, timeout=300, env=environment)
+    assert finished.returncode == 0, finished.stderr
+    output = (finished.stdout + finished.stderr).splitlines()
+    assert not [line for line in output if "NOTE:" in line or "EXUDYN_SUPPRESS_UI_WINDOW_OPEN" in line], output
+    assert [line for line in output if "EXUDYN_OUTPUTDIRECTORY" in line] == [
+        f'warning: Exudyn: EXUDYN_OUTPUTDIRECTORY is set; exudyn.config.outputDirectory="{tmp_path / "exudyn"}"'
+    ]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["demo", "--out", "out/my demo", "--duty-cycle"],
+        [
+            "compare",
+            "cases/robotized_2to3_cycloidal.toml",
+            "cases/robotized_2to3_harmonic.toml",
+            "--integrator",
+            "radau",
+        ],
+    ],
+)
+def test_the_recorded_command_of_a_comparison_runs_as_typed(argv):
+    from exu_synchro.cli import _parser, _reproducing_command
+
+    arguments = _parser().parse_args(argv)
+    cases = ["cases/a.toml", "cases/b.toml"] if arguments.command == "demo" else arguments.cases
+    recorded = _reproducing_command(arguments, cases, "cases/duty_cycle.toml" if arguments.duty_cycle else None)
+    again = _parser().parse_args(shlex.split(recorded)[1:])  # argparse exits 2 on an argument it does not know
+    assert vars(again) == {**vars(arguments), "duty_cycle": again.duty_cycle}
+
+
+def test_a_failed_run_writes_its_rows_and_a_summary_marked_failed(tmp_path, capsys):
+    case = tmp_path / "short.toml"  # the shipped synchronizer with a time limit it cannot shift within
+    shipped = Path(__file__).resolve().parents[2] / "cases" / "generic_synchronizer.toml"
+    case.write_text(f'extends = "{shipped}"\n[simulation]\nend_time_ms = 20.0\n')
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out)]) == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "failed" and summary["failure"]["phase"] == "1c"
+    assert "time limit" in summary["failure"]["reason"]
+    assert summary["provenance"]["command"] == shlex.join(["exu-synchro", "run", str(case), "--out", str(out)])
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    assert len(rows) > 100 and float(rows[-1].split(",")[0]) <= 0.02
+    assert "wrote the run up to the failure" in capsys.readouterr().err
+
+
+def test_run_records_its_command_with_the_overrides(tmp_path):
+    out = tmp_path / "out"
+    argv = [
+        "run",
+        "cases/generic_synchronizer.toml",
+        "--set",
+        "simulation.step_size_ms=0.05",
+        "--out",
+        str(out),
+        "--no-figures",
+    ]
+    assert main(argv) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["provenance"]["command"] == shlex.join(["exu-synchro", *argv])

@@ -1,6 +1,8 @@
-"""The façade's gates: a result is finite and its energy balance closes, or the run fails naming the phase."""
+"""The façade's gates: a result is finite and its energy balance closes, or the run fails naming the phase
+and leaves its partial result (the series up to the failure, marked failed)."""
 
 import math
+import pickle
 import warnings
 from pathlib import Path
 
@@ -60,6 +62,9 @@ def test_a_balance_that_never_closes_fails_naming_the_phase(case_data, integrato
     assert "simulation.energy_balance_tolerance" in message
     assert failure.value.phase in message
     assert math.isfinite(failure.value.time)
+    partial = failure.value.result  # the whole last run: it ended, but its balance is not to be trusted
+    assert partial.status == "failed" and partial.metrics == {}
+    assert partial.phases[-1].end_event == "engaged" and partial.time.size == failure.value.result.history.time.size
 
 
 def test_a_non_finite_series_is_refused(case_data, monkeypatch):
@@ -74,6 +79,10 @@ def test_a_non_finite_series_is_refused(case_data, monkeypatch):
     with pytest.raises(SimulationError, match="shift_force is not finite") as failure:
         simulate(_case(case_data("generic_synchronizer")))
     assert failure.value.time == pytest.approx(0.05, abs=1e-3)
+    partial = failure.value.result  # the rows before the first non-finite sample
+    assert partial.status == "failed" and partial.time[-1] < failure.value.time
+    assert partial.time.size == np.count_nonzero(partial.history.time < failure.value.time)
+    assert np.all(np.isfinite(partial["shift_force"])) and partial.phases[-1].end_event == "run failed"
 
 
 def _forced_fork_stiffness(case_data, value):
@@ -87,6 +96,7 @@ def test_a_non_finite_model_is_a_failed_set_up_not_a_traceback(case_data, integr
     with pytest.raises(SimulationError, match="stiffness matrix is not finite") as failure:
         simulate(_forced_fork_stiffness(case_data, math.inf), integrator)
     assert failure.value.phase == "set-up"
+    assert failure.value.result is None and failure.value.history is None  # no model, no series
 
 
 def test_a_singular_newton_matrix_is_a_failed_run_not_a_traceback(case_data):
@@ -109,6 +119,25 @@ def test_a_force_law_giving_nan_is_a_failed_run_not_a_traceback(case_data, integ
     with pytest.raises(SimulationError, match="not finite there") as failure:
         simulate(_case(case_data("generic_synchronizer")), integrator)
     assert failure.value.time == pytest.approx(0.02, abs=2e-3)
+    partial = failure.value.result  # what the integrator recorded before the law broke
+    assert partial.status == "failed" and 0.0 < partial.time[-1] <= failure.value.time
+    assert all(np.all(np.isfinite(values)) for values in partial.series.values() if values.dtype.kind == "f")
+
+
+def test_a_failed_run_pickles_with_its_message_not_its_history(case_data):
+    data = case_data("generic_synchronizer")
+    data["simulation"]["end_time_ms"] = 20.0
+    with pytest.raises(SimulationError) as failure:
+        simulate(_case(data))
+    assert failure.value.history is not None
+    copy = pickle.loads(pickle.dumps(failure.value))
+    assert (copy.phase, copy.time, copy.cause, str(copy)) == (
+        failure.value.phase,
+        failure.value.time,
+        failure.value.cause,
+        str(failure.value),
+    )
+    assert copy.history is None and copy.result is None
 
 
 def test_results_do_not_depend_on_the_callers_blas_threads(case_data):

@@ -139,7 +139,7 @@ def test_load_case_applies_overrides_before_validating():
     assert (case.cam.speed_rpm, case.cam.motion_law) == (180, "harmonic")
     with pytest.raises(CaseError) as refused:
         _load(CASES / "robotized_2to3_cycloidal.toml", {"cam.motr.inertia_kgm2": 0.02})
-    assert refused.value.problems == [("cam.motr", "unknown key (misspelt, or a unit suffix missing?)")]
+    assert refused.value.problems == [("cam.motr", "unknown key (did you mean 'motor'?)")]
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[path.stem for path in SHIPPED])

@@ -66,15 +66,15 @@ def test_verdicts_hand_computation():
     rows = {row["metric"]: row for row in verdicts(METRICS)}
     time = rows["shift_time"]
     assert time["values"] == pytest.approx({"a": 100.0, "b": 110.0, "c": 100.5})  # display unit ms
-    assert (time["winner"], time["runner_up"], time["worst"]) == ("a", "c", "b")
-    assert time["margin"] == pytest.approx(0.5)
-    assert time["margin_percent"] == pytest.approx(100.0 * 0.5 / 100.5)
-    assert time["tie"]  # 0.50 % < 1 %
-    assert time["tied"] == ["a", "c"]
+    assert (time["winner"], time["runner_up"], time["worst"]) == ("a", "b", "b")
+    assert time["best"] == ["a", "c"] and time["worst_cases"] == ["b"]  # c is 0.5 ms (0.45 % of 110) from a
+    assert time["margin"] == pytest.approx(10.0)
+    assert time["margin_percent"] == pytest.approx(100.0 * 10.0 / 110.0)  # of the row's scale
+    assert not time["tie"] and time["tied"] == ["a", "c"]
     assert time["spread_percent"] == pytest.approx(100.0 * 10.0 / 110.0)
     uniformity = rows["pin_uniformity_index"]  # higher is better
     assert (uniformity["winner"], uniformity["runner_up"], uniformity["worst"]) == ("b", "a", "c")
-    assert uniformity["margin_percent"] == pytest.approx(20.0)
+    assert uniformity["margin_percent"] == pytest.approx(100.0 * 0.1 / 0.6)
     assert not uniformity["tie"] and uniformity["tied"] == ["b"]
     single = rows["peak_pin_force"]  # only b has it
     assert single["winner"] == "b" and single["runner_up"] is None
@@ -83,15 +83,15 @@ def test_verdicts_hand_computation():
 
 def test_verdict_sentences_and_table():
     rows = {row["metric"]: row for row in verdicts(METRICS)}
-    assert verdict_sentence(rows["pin_uniformity_index"]) == "b by 20.0 % (0.1 -) over a"
-    assert verdict_sentence(rows["shift_time"]) == "tie within 1 %: a ~ c (runner-up 0.5 %)"
+    assert verdict_sentence(rows["pin_uniformity_index"]) == "best: b by 16.7 % (0.1 -) over a; worst: c"
+    assert verdict_sentence(rows["shift_time"]) == "best: a ~ c by 9.1 % (10 ms) over b; worst: b"
     zeros = verdicts(
         {"p": {"groove_velocity_step": 0.0}, "q": {"groove_velocity_step": 0.0}, "r": {"groove_velocity_step": 0.08}}
     )[0]
-    assert zeros["tie"] and zeros["tied"] == ["p", "q"] and zeros["worst"] == "r"
+    assert not zeros["tie"] and zeros["best"] == ["p", "q"] and zeros["worst_cases"] == ["r"]
     assert verdict_sentence(rows["peak_pin_force"]) == "b (only case)"
     text = verdict_table({"cases": METRICS, "verdict": list(rows.values())})
-    assert "shift time" in text and "b by 20.0 %" in text
+    assert "shift time" in text and "best: b by 16.7 %" in text
 
 
 def test_short_labels():

@@ -9,10 +9,13 @@ import struct
 from pathlib import Path
 
 import pytest
+from markupsafe import escape
 
 from exu_synchro.cases.provenance import read_provenance
 from exu_synchro.comparison import compare_cases
 from exu_synchro.comparison.verdicts import DUTY_CYCLE_METRICS, VERDICT_METRICS
+from exu_synchro.report.html_blocks import cite
+from exu_synchro.report.settings import ReportSettings
 from exu_synchro.report.text import short_labels, verdict_sentence
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -30,7 +33,10 @@ vehicle_speed_kmh = 45.0     # town exit
 count = 7
 """
 GEARSHIFT_FIGURES = {
+    "mechanism",
     "phase_timeline",
+    "slip_force_meshing_gearshift",
+    "cam_kinematics",
     "overlays_gearshift",
     "pin_load_heat_map",
     "pin_wear_vs_node",
@@ -39,7 +45,20 @@ GEARSHIFT_FIGURES = {
     "duty_cycle_wear",
     "duty_cycle_shares",
 }
-SECTIONS = {"summary", "cases", "timeline", "overlays", "heat-map", "wear", "duty-cycle", "verdict", "definitions"}
+SECTIONS = {
+    "summary",
+    "mechanism",
+    "cases",
+    "timeline",
+    "overlays",
+    "cam-laws",
+    "engineering",
+    "heat-map",
+    "wear",
+    "duty-cycle",
+    "verdict",
+    "definitions",
+}
 
 
 def test_read_provenance_inline_above_header_and_arrays(tmp_path):
@@ -117,10 +136,11 @@ def test_report_sections_and_provenance(report):
         _, lines = read_provenance(path)
         for line in lines:
             if line.provenance:
-                assert html.escape(line.provenance) in page, line.key
-    motion_law = re.search(r'<tr class="differs"><td><code>cam\.motion_law</code>', page)
-    assert motion_law, "the differing parameter is not highlighted"
-    assert '<tr class="differs"><td><code>cam.lift_mm</code>' not in page
+                assert str(escape(cite(line.provenance))) in page, line.key  # as the template escapes
+    differing, folded = page.split("<details>", 1)[0], page.split("<details>", 1)[1]
+    motion_law = re.search(r'<tr class="differs"><td><code>cam\.motion_law</code>', differing)
+    assert motion_law, "the differing parameter is not shown above the fold"
+    assert "<code>cam.lift_mm</code>" not in differing and "<code>cam.lift_mm</code>" in folded
     assert html.escape("assumed: only when nearly stopped") not in page  # the test schedule, not the shipped one
     assert "upshift" in page and "town exit" in page  # provenance of the duty-cycle lines
 
@@ -147,6 +167,49 @@ def test_shipped_pair_reproduces_the_seed_conclusion(report):
     assert 10.0 < change["wear_groove_peak"] < 30.0
     assert 0.0 < change["wear_groove_mean"] < change["wear_groove_peak"]
     assert 'Reproduced: <b class="ok">yes</b>' in report["html"]
+    assert "The conclusion of Pennestrì et al. (2004)" in report["html"]
+
+
+def _page_text(page: str) -> str:
+    """What a reader sees: the page without its tags, attributes and figure data."""
+    return html.unescape(re.sub(r"<[^>]+>", " ", page.split("<body>", 1)[1]))
+
+
+def test_the_page_cites_sources_and_names_no_internal_file(report):
+    text = _page_text(report["html"])
+    for internal in ("seed 00", "Seed 00", "MODEL_NOTES", "shared/"):
+        assert internal not in text
+    assert "Pennestrì, R. Stefanelli, P. P. Valentini, L. Vita" in text and "Carslaw" in text
+
+
+def test_summary_recommends_with_a_trade_off_and_numbers_read_as_engineering(report):
+    page = report["html"]
+    summary = page.split('<section id="summary">', 1)[1].split("</section>", 1)[0]
+    assert "Recommendation: " in summary and "Trade-off:" in summary and "worse in" in summary
+    assert "100000000.0" not in page and "1e+08" not in page and "100e6" in page  # the dog-tooth contact stiffness
+    assert page.count("<table>") == page.count('<div class="scroll"><table>')  # every table scrolls
+
+
+def test_engineering_section_and_targets(report, tmp_path):
+    from exu_synchro.report.html import write_report
+
+    page = report["html"]
+    section = page.split('<section id="engineering">', 1)[1].split("</section>", 1)[0]
+    for label in ("peak cam torque", "cone specific friction work", "flash temperature rise", "cone wear depth"):
+        assert label in section, label
+    assert "J/mm^2" in section and "W/mm^2" in section and "um" in section
+    data = report["comparison"].data
+    names = list(data["cases"])
+    torque = {name: data["cases"][name]["peak_cam_torque"] for name in names}
+    limit = sum(torque.values()) / 2  # between the two cases: one passes, one fails
+    settings = ReportSettings(targets={"peak_cam_torque": limit}, weights={"shift_time": 1.0})
+    files = write_report(report["comparison"], tmp_path, figures=False, settings=settings)
+    targeted = files["report"].read_text(encoding="utf-8")
+    assert targeted.count('num pass">') >= 1 and targeted.count('num fail">') >= 1
+    passing = min(torque, key=torque.get)
+    labels = short_labels(names)
+    assert f"Recommendation: {labels[passing]}" in html.unescape(targeted)
+    assert "Missing a target:" in targeted
 
 
 def test_duty_cycle_section_reports_the_schedule(report):
@@ -169,6 +232,7 @@ def test_synchronizer_cases_compare_without_wear_sections(tmp_path):
     assert {path.stem for path in tmp_path.glob("*.png")} == {
         "phase_timeline",
         "overlays_synchronizer",
+        "slip_force_meshing_synchronizer",
         "metrics_relative",
     }
     page = (tmp_path / "report.html").read_text()

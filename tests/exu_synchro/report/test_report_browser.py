@@ -1,4 +1,4 @@
-"""report.html in a real headless chromium: no console errors, every figure present and rendered, screenshot kept.
+"""report.html in headless chromium at 1000 px: no overflow, no console error, every figure decoded, no internal name.
 
 The browser is the ``devtools`` fixture (tests/exu_synchro/conftest.py: the
 DevTools Protocol over chromium's debugging pipe; the tests skip without
@@ -6,7 +6,9 @@ Debian's ``chromium`` package). The screenshots go to ``$EXU_SYNCHRO_TEST_ARTEFA
 (default ``out/test-artefacts/browser``, ignored by git) for CI to keep.
 """
 
+import html
 import os
+import re
 import shutil
 from pathlib import Path
 
@@ -30,6 +32,8 @@ count = 5
 """
 
 pytestmark = pytest.mark.browser
+#: a narrow laptop window: the page must not scroll sideways at this width (its tables scroll instead)
+WIDTH = 1000
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +50,7 @@ def report(tmp_path_factory):
 @pytest.fixture(scope="module")
 def loaded(devtools, report, tmp_path_factory):  # devtools first: no comparison without chromium
     """The report opened in headless chromium; the screenshots and the page are kept as artefacts."""
-    inspected = devtools.inspect_page(report, tmp_path_factory.mktemp("chromium-profile"), ARTEFACTS)
+    inspected = devtools.inspect_page(report, tmp_path_factory.mktemp("chromium-profile"), ARTEFACTS, width=WIDTH)
     shutil.copy(report, ARTEFACTS / "report.html")
     return {**inspected, "report": report}
 
@@ -67,12 +71,25 @@ def test_every_figure_is_present_and_rendered(loaded):
     images = loaded["images"]
     expected = sorted(path.name for path in loaded["report"].parent.glob("*.png"))
     assert sorted(image["file"] for image in images) == expected
-    assert len(expected) == 8
+    assert len(expected) == 11
     for image in images:
         assert image["dataUri"], image["file"]
         assert image["complete"] and image["decoded"], image["file"]
         assert image["naturalWidth"] > 0 and image["naturalHeight"] > 0, image["file"]
         assert image["shownWidth"] > 100, image["file"]  # laid out at a readable size
+
+
+def test_no_horizontal_overflow_at_1000_px(loaded):
+    assert loaded["innerWidth"] == WIDTH
+    assert loaded["scrollWidth"] <= loaded["innerWidth"], loaded["scrollWidth"]
+
+
+def test_the_page_text_names_no_internal_reference(loaded):
+    page = loaded["report"].read_text(encoding="utf-8")
+    text = html.unescape(re.sub(r"<[^>]+>", " ", page.split("<body>", 1)[1]))  # what is shown, no attributes
+    assert "Pennestrì" in text
+    for internal in ("seed 00", "MODEL_NOTES", "shared/"):
+        assert internal.lower() not in text.lower(), internal
 
 
 def test_screenshots_are_kept_as_artefacts(loaded):

@@ -1,4 +1,8 @@
-"""Run figures: the series are drawn decimated to their extrema per pixel column, the data stay as they are."""
+"""Run figures: series decimated to their extrema per pixel column; the user's backend and pyplot left alone."""
+
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -34,3 +38,30 @@ def test_a_series_with_few_points_per_column_is_drawn_as_it_is():
     y = x**2
     kept_x, kept_y = decimate(x, y, 50)
     assert np.array_equal(kept_x, x) and np.array_equal(kept_y, y)
+
+
+BACKEND_PROBE = """
+import matplotlib
+matplotlib.use("svg")
+import matplotlib.pyplot as plt
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from exu_synchro import load_case, simulate
+
+result = simulate(load_case({case!r}))
+figure = result.plot()
+print(matplotlib.get_backend(), isinstance(figure.canvas, FigureCanvasAgg), plt.get_fignums(), figure.axes != [])
+"""
+
+
+def test_plot_leaves_the_users_backend_and_pyplot_alone(tmp_path):
+    # a fresh interpreter: the backend is process state, chosen by the "user" before the plot
+    case = Path(__file__).resolve().parents[3] / "cases" / "generic_synchronizer.toml"
+    probe = subprocess.run(
+        [sys.executable, "-c", BACKEND_PROBE.format(case=str(case))],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+        check=True,
+    )
+    assert probe.stdout.split("\n")[-2] == "svg True [] True"

@@ -1,31 +1,27 @@
 """Every key a run writes into summary.json is documented in docs/summary.md (and nothing else is)."""
 
+import json
 import re
-import warnings
 from pathlib import Path
 
 import pytest
 
-from exu_synchro import load_case, simulate
-
 ROOT = Path(__file__).resolve().parents[3]
 DOCUMENTED = set(re.findall(r"^\| `([a-z_0-9]+)`", (ROOT / "docs" / "summary.md").read_text(), re.MULTILINE))
+SHIPPED = (
+    "generic_synchronizer",
+    "robotized_2to3_cycloidal",
+    "robotized_2to3_cycloidal_detailed",
+    "robotized_2to3_cycloidal_motor",
+)
 
 
 @pytest.fixture(scope="module")
-def summaries():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        runs = [
-            simulate(load_case(ROOT / "cases" / name))
-            for name in (
-                "generic_synchronizer.toml",
-                "robotized_2to3_cycloidal.toml",
-                "robotized_2to3_cycloidal_detailed.toml",
-                "robotized_2to3_cycloidal_motor.toml",
-            )
-        ]
-    return [run.summary() for run in runs]
+def summaries(shipped_run, failed_run, tmp_path_factory):
+    """The summary.json files of the shipped kinds and variants, and of a failed run."""
+    runs = [shipped_run(name) for name in SHIPPED] + [failed_run("generic_synchronizer").result]
+    folder = tmp_path_factory.mktemp("summaries")
+    return [json.loads(run.save_summary(folder / f"{index}.json").read_text()) for index, run in enumerate(runs)]
 
 
 def test_every_summary_key_is_documented(summaries):

@@ -1,0 +1,87 @@
+"""Verdict rules on constructed metrics: a tie marks nobody, a clear step marks best and worst, unlike cases refused."""
+
+import pytest
+
+from exu_synchro.comparison.verdicts import MetricSpec, integrator_spread, verdicts
+from exu_synchro.report.text import verdict_sentence
+
+LOWER = MetricSpec("m", "a metric", "N", 1.0, "lower")
+HIGHER = MetricSpec("u", "a uniformity", "-", 1.0, "higher")
+
+
+def _row(metrics, spec=LOWER, spread=None):
+    (row,) = verdicts(metrics, (spec,), spread)
+    return row
+
+
+def _cases(**values):
+    return {name: {"kind": "gearshift", "shift": "2->3", "m": value, "u": value} for name, value in values.items()}
+
+
+def test_a_row_within_the_tolerance_is_a_tie_and_marks_nobody():
+    row = _row(_cases(a=100.0, b=100.4, c=100.9))  # spread 0.9 % of the scale < 1 %
+    assert row["tie"] and row["best"] == [] and row["worst_cases"] == []
+    assert row["tied"] == ["a", "b", "c"]
+    assert verdict_sentence(row) == "tie within 1 %: a ~ b ~ c (spread 0.9 %)"
+
+
+def test_a_clear_step_marks_best_and_worst():
+    # the groove velocity step of the demo: four laws without a step, the constant-speed one with 0.0756 m/s
+    row = _row(_cases(cycloidal=0.0, harmonic=0.0, trapezoid=0.0, polynomial=0.0, constant=0.0756))
+    assert not row["tie"]
+    assert row["best"] == ["cycloidal", "harmonic", "trapezoid", "polynomial"]
+    assert row["worst_cases"] == ["constant"]
+    assert row["runner_up"] == "constant" and row["margin"] == pytest.approx(0.0756)
+    assert row["margin_percent"] == pytest.approx(100.0)
+    assert verdict_sentence(row).startswith("best: cycloidal ~ harmonic ~ trapezoid ~ polynomial by 100.0 %")
+    assert verdict_sentence(row).endswith("; worst: constant")
+
+
+def test_equal_values_share_their_mark():
+    # 0.1512 m/s twice, 7e-9 apart: both worst, neither alone red
+    row = _row(_cases(cycloidal=0.15119999251, trapezoid=0.1511999997, harmonic=0.11875, constant=0.0756))
+    assert row["best"] == ["constant"]
+    assert sorted(row["worst_cases"]) == ["cycloidal", "trapezoid"]
+
+
+def test_a_case_near_both_ends_is_neither_and_higher_is_better_ranks_downwards():
+    row = _row(_cases(a=1.0, b=0.99, c=0.975), HIGHER)  # tolerance 0.01: b is within it of a and of c
+    assert not row["tie"]
+    assert (row["best"], row["worst_cases"]) == (["a"], ["c"])
+    assert row["winner"] == "a" and row["worst"] == "c"
+
+
+def test_cases_of_different_kinds_or_shifts_are_refused_with_a_note():
+    kinds = {"g": {"kind": "gearshift", "m": 1.0}, "s": {"kind": "synchronizer", "m": 2.0}}
+    row = _row(kinds)
+    assert row["refused"] and "different kinds (gearshift, synchronizer)" in row["refused"]
+    assert row["best"] == [] and row["worst_cases"] == [] and row["winner"] is None and not row["tie"]
+    assert verdict_sentence(row) == row["refused"]
+    shifts = {
+        "a": {"kind": "gearshift", "shift": "2->3", "m": 1.0},
+        "b": {"kind": "gearshift", "shift": "3->4", "m": 2.0},
+    }
+    assert "different shifts (2->3, 3->4)" in _row(shifts)["refused"]
+    assert _row(_cases(a=1.0, b=2.0))["refused"] is None
+
+
+def test_the_integrator_spread_widens_the_tie():
+    ring = MetricSpec("m", "pin force at ring contact", "N", 1.0, "lower", 0.05)
+    metrics = _cases(cycloidal=70.05, trapezoid=66.0)  # 5.8 % apart: ranked on the step tolerance of 5 %
+    ranked = _row(metrics, ring)
+    assert not ranked["tie"] and ranked["best"] == ["trapezoid"]
+    radau = {"cycloidal": {"m": 65.44}, "trapezoid": {"m": 66.1}}
+    spread = integrator_spread(metrics, radau, (ring,))
+    assert spread == {"m": pytest.approx((70.05 - 65.44) / 70.05)}
+    widened = _row(metrics, ring, spread)
+    assert widened["tie"] and widened["best"] == [] and widened["worst_cases"] == []
+    assert widened["tolerance_percent"] == pytest.approx(100.0 * (70.05 - 65.44) / 70.05)
+    assert widened["step_tolerance_percent"] == pytest.approx(5.0)
+    assert "with the integrator spread" in verdict_sentence(widened)
+
+
+def test_zeros_and_single_cases():
+    zeros = _row(_cases(a=0.0, b=0.0))
+    assert zeros["tie"] and verdict_sentence(zeros) == "tie within 1 %: a ~ b (spread 0.0 %)"
+    single = _row(_cases(a=3.0))
+    assert single["runner_up"] is None and single["best"] == [] and verdict_sentence(single) == "a (only case)"
