@@ -325,38 +325,31 @@ def _note(found: dict) -> str:
     return f'<p class="box error">{html.escape(found["note"])}</p>' if "note" in found else ""
 
 
-def _sobol_tables(result) -> str:
-    found = result.analysis["sobol"]
+def _index_tables(result, analysis: str, group: str, columns, head, scaled: bool) -> str:
+    """One table per output of per-factor indices (Sobol, Morris); ``scaled``: in the output's display unit."""
+    found = result.analysis[analysis]
     if "note" in found:
         return _note(found)
     labels = {f.key: factor_label(f) for f in result.study.spec.factor}
     parts = []
-    for output, indices in found["indices"].items():
+    for output, values in found[group].items():
+        scale = output_scale(output) if scaled else 1.0
         rows = [
-            [html.escape(labels[key])] + [num(indices[name][k]) for name in ("S1", "S1_conf", "ST", "ST_conf")]
+            [html.escape(labels[key])] + [num(values[name][k], scale) for name in columns]
             for k, key in enumerate(found["factors"])
         ]
-        head = ["factor", "S1", "S1 95 % interval (&plusmn;)", "ST", "ST 95 % interval (&plusmn;)"]
-        parts.append(f"<h3>{html.escape(output_label(output))}</h3>" + _scroll(table(head, rows)))
+        parts.append(f"<h3>{html.escape(output_label(output))}</h3>" + _scroll(table(["factor", *head], rows)))
     return "".join(parts)
+
+
+def _sobol_tables(result) -> str:
+    head = ["S1", "S1 95 % interval (&plusmn;)", "ST", "ST 95 % interval (&plusmn;)"]
+    return _index_tables(result, "sobol", "indices", ("S1", "S1_conf", "ST", "ST_conf"), head, scaled=False)
 
 
 def _morris_tables(result) -> str:
-    found = result.analysis["morris"]
-    if "note" in found:
-        return _note(found)
-    labels = {f.key: factor_label(f) for f in result.study.spec.factor}
-    parts = []
-    for output, measures in found["measures"].items():
-        scale = output_scale(output)
-        rows = [
-            [html.escape(labels[key])]
-            + [num(measures[name][k], scale) for name in ("mu_star", "mu_star_conf", "sigma")]
-            for k, key in enumerate(found["factors"])
-        ]
-        head = ["factor", "mu*", "mu* 95 % interval (&plusmn;)", "sigma"]
-        parts.append(f"<h3>{html.escape(output_label(output))}</h3>" + _scroll(table(head, rows)))
-    return "".join(parts)
+    head = ["mu*", "mu* 95 % interval (&plusmn;)", "sigma"]
+    return _index_tables(result, "morris", "measures", ("mu_star", "mu_star_conf", "sigma"), head, scaled=True)
 
 
 def _one_at_a_time_tables(result) -> str:
