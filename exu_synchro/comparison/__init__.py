@@ -11,6 +11,7 @@ __all__ = [
     "compare_cases",
     "demo_case_files",
     "report_metric_keys",
+    "measure_integrator_spread",
     "DEFAULT_DUTY_CYCLE",
     "SHIPPED_CASES",
 ]

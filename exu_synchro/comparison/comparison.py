@@ -33,21 +33,40 @@ from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime
 from pathlib import Path
 
-from ..cases import CaseError, DutyCycle, case_source, load_duty_cycle, parse_case, read_case_data, shift_case_data
+from ..cases import (
+    CaseError,
+    DutyCycle,
+    case_source,
+    load_case,
+    load_duty_cycle,
+    parse_case,
+    read_case_data,
+    shift_case_data,
+)
 from ..report.files import distinct_folder_names, safe_folder_name
 from ..report.outputs import comparison_folder, write_outputs
 from ..results import plain
 from ..results.wear import GROOVE_BIN_DEG, TrackWear, accumulate_duty_cycle
+from ..simulation import simulate
 from .metrics import case_metrics, seed_003_check
 from .runner import RunOutcome, RunTask, run_with_followers
 from .store import RunStore, fingerprint
-from .verdicts import DUTY_CYCLE_METRICS, TIE_TOLERANCE, VERDICT_METRICS, metric_differences, verdicts
+from .verdicts import (
+    DUTY_CYCLE_METRICS,
+    MEASURED_INTEGRATOR_SPREAD,
+    TIE_TOLERANCE,
+    VERDICT_METRICS,
+    integrator_spread,
+    metric_differences,
+    verdicts,
+)
 
 __all__ = [
     "Comparison",
     "compare_cases",
     "demo_case_files",
     "report_metric_keys",
+    "measure_integrator_spread",
     "SHIPPED_CASES",
     "DEFAULT_DUTY_CYCLE",
 ]
@@ -169,6 +188,22 @@ def _with_stores(out: Path, tasks, followers, schedule):
     return [_kept(task, folder) for task, folder in zip(tasks, case_folders)], kept_followers
 
 
+def measure_integrator_spread(paths) -> dict[str, float]:
+    """The integrator spread of every verdict metric over some case files, run here with both integrators.
+
+    :func:`~exu_synchro.comparison.verdicts.integrator_spread` of the Exudyn and the RADAU5 runs (in this
+    process, one after the other: RADAU5 takes tens of seconds per gearshift). It is how
+    :data:`~exu_synchro.comparison.verdicts.MEASURED_INTEGRATOR_SPREAD` was measured
+    (``bench/integrator_spread.py``).
+    """
+    runs = {"exudyn": {}, "radau": {}}
+    for path in paths:
+        case = load_case(path)
+        for integrator, metrics in runs.items():
+            metrics[case.name] = case_metrics(simulate(case, integrator))
+    return integrator_spread(runs["exudyn"], runs["radau"], VERDICT_METRICS)
+
+
 def report_metric_keys() -> list[str]:
     """The keys the ``weights`` and ``targets`` of a ``[report]`` table may name (verdict metrics and
     engineering quantities)."""
@@ -270,6 +305,13 @@ def compare_cases(
     return comparison
 
 
+def _spread_of(cases: dict) -> dict[str, float] | None:
+    """The integrator spread that widens the tie tolerances: measured on gearshift cases, so only for them."""
+    if cases and all(metrics.get("kind") == "gearshift" for metrics in cases.values()):
+        return MEASURED_INTEGRATOR_SPREAD
+    return None
+
+
 def _comparison_data(comparison: Comparison, schedule: DutyCycle | None, integrator: str, command: str) -> dict:
     cases = {}
     for run in comparison.good:
@@ -301,7 +343,7 @@ def _comparison_data(comparison: Comparison, schedule: DutyCycle | None, integra
             if not run.ok
         ],
         "differences": metric_differences(cases, reference) if reference else {},
-        "verdict": verdicts(cases, VERDICT_METRICS + DUTY_CYCLE_METRICS),
+        "verdict": verdicts(cases, VERDICT_METRICS + DUTY_CYCLE_METRICS, spread=_spread_of(cases)),
         "seed_003": seed_003_check(cases),
         "definitions": {
             "wear": "Reye wear c_w f integral(p v dt) with c_w = 1 (cam_fem.wear, seed 003 eqs. 31-33); "

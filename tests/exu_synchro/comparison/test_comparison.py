@@ -471,7 +471,10 @@ def test_comparison_json_keys(compared):
     assert set(rows["wear_total"]["values"]) == set(data["cases"])
     assert data["definitions"]["tie_tolerance"] == TIE_TOLERANCE
     assert data["definitions"]["tie_tolerance_per_metric"] == {"pin_force_at_ring_contact": 0.05}
-    assert rows["pin_force_at_ring_contact"]["tolerance_percent"] == pytest.approx(5.0)
+    # the step tolerance (5 %) widened to the measured Exudyn/RADAU5 spread of this metric (6.7 %)
+    assert rows["pin_force_at_ring_contact"]["step_tolerance_percent"] == pytest.approx(5.0)
+    assert rows["pin_force_at_ring_contact"]["integrator_spread_percent"] == pytest.approx(6.7)
+    assert rows["pin_force_at_ring_contact"]["tolerance_percent"] == pytest.approx(6.7)
 
 
 def test_duty_cycle_is_accumulated_consistently(compared):

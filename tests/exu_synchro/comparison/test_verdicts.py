@@ -85,3 +85,26 @@ def test_zeros_and_single_cases():
     assert zeros["tie"] and verdict_sentence(zeros) == "tie within 1 %: a ~ b (spread 0.0 %)"
     single = _row(_cases(a=3.0))
     assert single["runner_up"] is None and single["best"] == [] and verdict_sentence(single) == "a (only case)"
+
+
+@pytest.mark.slow
+def test_the_recorded_integrator_spread_is_the_measured_one():
+    """Re-measure the spread on the demo's five cases (both integrators, about two minutes)."""
+    from exu_synchro.comparison import demo_case_files, measure_integrator_spread
+    from exu_synchro.comparison.verdicts import MEASURED_INTEGRATOR_SPREAD
+
+    measured = measure_integrator_spread(demo_case_files())
+    assert set(measured) == set(MEASURED_INTEGRATOR_SPREAD)
+    for key, value in measured.items():
+        recorded = MEASURED_INTEGRATOR_SPREAD[key]
+        # never below the measurement (a spread would be ranked), and not stale (at most twice it, or 1e-6)
+        assert value <= recorded <= max(2.0 * value, 1e-6), (key, value, recorded)
+
+
+def test_a_gearshift_comparison_widens_the_tie_by_the_integrator_spread():
+    from exu_synchro.comparison.comparison import _spread_of
+    from exu_synchro.comparison.verdicts import MEASURED_INTEGRATOR_SPREAD
+
+    gearshifts = {"a": {"kind": "gearshift"}, "b": {"kind": "gearshift"}}
+    assert _spread_of(gearshifts) is MEASURED_INTEGRATOR_SPREAD
+    assert _spread_of({"a": {"kind": "synchronizer"}, "b": {"kind": "gearshift"}}) is None
