@@ -19,7 +19,7 @@ import copy
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-__all__ = ["OverrideError", "merged", "apply_overrides", "without", "key_parts", "leaves"]
+__all__ = ["OverrideError", "merged", "apply_overrides", "without", "key_parts", "leaves", "value_at"]
 
 
 class OverrideError(ValueError):
@@ -103,6 +103,22 @@ def apply_overrides(data: Mapping[str, Any], changes: Mapping[str, Any]) -> dict
             raise OverrideError(key, "names a whole table: set its values one by one (e.g. key.value)")
         table[name] = copy.deepcopy(value)
     return result
+
+
+def value_at(data: Mapping[str, Any], key: str) -> Any:
+    """The value a dotted key names; a part that is a number indexes an array (``shift_force.force_N.1``).
+
+    Raises :class:`OverrideError` when the key names nothing in ``data``.
+    """
+    node: Any = data
+    for part in key_parts(key):
+        if isinstance(node, list) and part.isdigit() and int(part) < len(node):
+            node = node[int(part)]
+        elif isinstance(node, Mapping) and part in node:
+            node = node[part]
+        else:
+            raise OverrideError(key, "not set")
+    return node
 
 
 def without(data: Mapping[str, Any], keys: Iterable[str]) -> dict[str, Any]:

@@ -65,6 +65,11 @@ def _cumulative_integral(values, t) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(steps)])
 
 
+def _corner_note(axes, text: str, fontsize: int = 7, color: str = "#303030"):
+    """A note right-aligned above the top right corner of a panel (the text artist, to update it)."""
+    return axes.text(1.0, 1.02, text, fontsize=fontsize, ha="right", va="bottom", transform=axes.transAxes, color=color)
+
+
 def _nice_scale(wanted: float) -> float:
     """The 1-2-5 number nearest below ``wanted`` (a drawing magnification)."""
     if not wanted > 1.0:
@@ -314,16 +319,7 @@ class ShiftScene:
         self.groove_centre = self._animate(axes.plot([], [], color="white", lw=0.8, ls="--")[0])
         self.pin_section = self._animate(axes.add_patch(Circle((0, 0), g.pin_radius * MM, fc=STEEL, ec="k")))
         axes.set_ylabel("cam arc [mm]", fontsize=8)
-        axes.text(
-            1.0,
-            1.02,
-            "groove drawn as far as the run turned the cam",
-            fontsize=7,
-            ha="right",
-            va="bottom",
-            transform=axes.transAxes,
-            color="#303030",
-        )
+        _corner_note(axes, "groove drawn as far as the run turned the cam")
 
     def _lay_out_side(self):
         from matplotlib.patches import Polygon, Rectangle
@@ -362,17 +358,11 @@ class ShiftScene:
         axes.text(ring_x - 0.2, band_low - 0.5 * ring_height, "ring", fontsize=7, ha="right", va="center")
         pin = self.pin
         largest = np.max(np.abs(pin.w[:, 0] - pin.w[:, pin.entrance]))
-        axes.text(
-            1.0,
-            1.02,
+        _corner_note(
+            axes,
             f"pin deflection drawn x{pin.scale:g} (up to {largest * 1e6:.1f} um)"
             if pin.recorded
             else "pin drawn rigid: timeseries.csv has no pin_w_<k> node columns",
-            fontsize=7,
-            ha="right",
-            va="bottom",
-            transform=axes.transAxes,
-            color="#303030",
         )
 
     def _lay_out_teeth(self):
@@ -387,9 +377,7 @@ class ShiftScene:
         axes.set_facecolor("#f4f4f4")
         self.gear_teeth = self._animate(axes.add_collection(PolyCollection([], facecolor=GEAR, edgecolor="k")))
         self.sleeve_teeth = self._animate(axes.add_collection(PolyCollection([], facecolor=SLEEVE, edgecolor="k")))
-        self.strike_text = axes.text(
-            1.0, 1.02, "", fontsize=8, ha="right", va="bottom", transform=axes.transAxes, color="#a00000"
-        )
+        self.strike_text = _corner_note(axes, "", fontsize=8, color="#a00000")
 
     def _lay_out_traces(self):
         s, t_ms = self.s, self.time * MM

@@ -108,6 +108,12 @@ def _value(row, output):
     return float(row[output])
 
 
+def _moments(y: np.ndarray) -> dict:
+    """Mean, sample standard deviation ``s`` and standard error of the mean ``s / sqrt(n)``."""
+    spread = float(np.std(y, ddof=1)) if len(y) > 1 else 0.0
+    return {"mean": float(np.mean(y)), "std": spread, "standard_error": spread / np.sqrt(len(y))}
+
+
 def replicate_means(study, table) -> dict:
     """Per design point (the factors' values): mean, standard deviation and standard error over the replicates."""
     keys = [factor.key for factor in study.factor]
@@ -120,9 +126,7 @@ def replicate_means(study, table) -> dict:
         for output in study.outputs:
             if output not in ok or ok.empty:
                 continue
-            y = ok[output].to_numpy(float)
-            spread = float(np.std(y, ddof=1)) if len(y) > 1 else 0.0
-            entry[output] = {"mean": float(np.mean(y)), "std": spread, "standard_error": spread / np.sqrt(len(y))}
+            entry[output] = _moments(ok[output].to_numpy(float))
         points.append(entry)
     return {"points": points}
 
@@ -135,12 +139,9 @@ def statistics(study, table) -> dict:
         if output not in ok or ok.empty:
             continue
         y = ok[output].to_numpy(float)
-        spread = float(np.std(y, ddof=1)) if len(y) > 1 else 0.0
         q05, q50, q95 = (float(v) for v in np.quantile(y, [0.05, 0.5, 0.95]))
         stats[output] = {
-            "mean": float(np.mean(y)),
-            "std": spread,
-            "standard_error": spread / np.sqrt(len(y)),
+            **_moments(y),
             "q05": q05,
             "median": q50,
             "q95": q95,

@@ -97,18 +97,15 @@ def nominal_values(study, base_data) -> dict:
 
 def _base_value(data, key: str, study) -> float:
     from ..cases import CaseError
+    from ..cases.overrides import OverrideError, value_at
 
-    node = data
-    for part in key.split("."):
-        if isinstance(node, list) and part.isdigit() and int(part) < len(node):
-            node = node[int(part)]
-        elif isinstance(node, dict) and part in node:
-            node = node[part]
-        else:
-            raise CaseError(
-                study._source,
-                [(f"factor {key}", "the base case has no such value to take as nominal: give factor.nominal")],
-            )
+    try:
+        node = value_at(data, key)
+    except OverrideError:
+        raise CaseError(
+            study._source,
+            [(f"factor {key}", "the base case has no such value to take as nominal: give factor.nominal")],
+        ) from None
     if isinstance(node, bool) or not isinstance(node, (int, float)):
         raise CaseError(study._source, [(f"factor {key}", f"the base case's value is not a number (got {node!r})")])
     return float(node)

@@ -28,7 +28,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
-from .evaluators import program_columns
+from .evaluators import row_head
 
 __all__ = ["Engine", "EngineStats", "SERIAL"]
 
@@ -82,20 +82,8 @@ def _evaluate(evaluator, batch) -> list[dict]:
     return evaluator(batch)
 
 
-def _failed_rows(evaluator, batch, message: str) -> list[dict]:
-    return [
-        {
-            "run_id": point.run_id,
-            "status": "failed",
-            "error": message,
-            "wall_time_s": 0.0,
-            "case_sha256": None,
-            "warnings": "[]",
-            **program_columns(),
-            **point.inputs,
-        }
-        for point in batch
-    ]
+def _failed_rows(batch, message: str) -> list[dict]:
+    return [row_head(point.run_id, point, "failed", message, 0.0) for point in batch]
 
 
 class Engine:
@@ -183,6 +171,6 @@ class Engine:
             try:
                 rows = future.result()
             except Exception as error:  # the task's workers kept dying (KilledWorker), or it could not be sent
-                rows = _failed_rows(evaluator, futures[future], f"worker lost: {type(error).__name__}: {error}")
+                rows = _failed_rows(futures[future], f"worker lost: {type(error).__name__}: {error}")
             stored(rows)
             future.release()

@@ -27,22 +27,27 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from ..cases.overrides import apply_overrides, merged
+from ..cases.overrides import OverrideError, apply_overrides, merged, value_at
 from ..comparison.store import fingerprint, program_versions
 from .benchmark_functions import FUNCTIONS
 
-__all__ = ["CaseEvaluator", "FunctionEvaluator", "flatten_metrics", "point_case_data", "program_columns"]
+__all__ = ["CaseEvaluator", "FunctionEvaluator", "flatten_metrics", "point_case_data", "program_columns", "row_head"]
 
 
 def flatten_metrics(metrics: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    """Summary metrics as columns: nested tables to dotted names, lists as JSON, numbers as floats."""
+    """Summary metrics as columns: nested tables to dotted names, lists as JSON, numbers as floats.
+
+    Raises ValueError for a NaN or an infinity inside a list (:func:`exu_synchro.results.plain`).
+    """
+    from ..results import plain  # the engine's results: imported only where a run ran
+
     flat = {}
     for name, value in metrics.items():
         column = f"{prefix}{name}"
         if isinstance(value, dict):
             flat.update(flatten_metrics(value, f"{column}."))
         elif isinstance(value, (list, tuple)) or getattr(value, "ndim", 0) > 0:
-            flat[column] = json.dumps(value.tolist() if hasattr(value, "tolist") else value, default=_plain)
+            flat[column] = json.dumps(plain(value))  # plain() refuses a NaN inside the list
         elif isinstance(value, bool) or value is None or isinstance(value, str):
             flat[column] = value
         else:
@@ -60,11 +65,18 @@ def program_columns() -> dict[str, str]:
     }
 
 
-def _plain(value):
-    """JSON for what ``json`` does not know (numpy scalars and arrays, records) inside a metric's list."""
-    if hasattr(value, "tolist"):
-        return value.tolist()
-    return value.__dict__ if hasattr(value, "__dict__") else str(value)
+def row_head(run_id: str, point, status: str, error: str, wall_time_s: float, case_sha256=None, warnings=()) -> dict:
+    """The columns every row starts with (module docstring), then the point's inputs."""
+    return {
+        "run_id": run_id,
+        "status": status,
+        "error": error,
+        "wall_time_s": wall_time_s,
+        "case_sha256": case_sha256,
+        "warnings": json.dumps(list(warnings)),
+        **program_columns(),
+        **point.inputs,
+    }
 
 
 def point_case_data(base_data: dict, fixed: dict, inputs: dict) -> dict:
@@ -82,24 +94,19 @@ def point_case_data(base_data: dict, fixed: dict, inputs: dict) -> dict:
         else:
             changes[key] = value
     for array_key, values in elements.items():
-        array = list(_value_at(data, array_key))
+        try:
+            array = value_at(data, array_key)
+        except OverrideError:
+            raise ValueError(f"{array_key}: the case has no such array") from None
+        if not isinstance(array, list):
+            raise ValueError(f"{array_key}: is not an array")
+        array = list(array)
         for index, value in values.items():
             if index >= len(array):
                 raise ValueError(f"{array_key}.{index}: the array has {len(array)} elements")
             array[index] = value
         changes[array_key] = array
     return apply_overrides(data, changes)
-
-
-def _value_at(data: dict, key: str):
-    node = data
-    for part in key.split("."):
-        if not isinstance(node, dict) or part not in node:
-            raise ValueError(f"{key}: the case has no such array")
-        node = node[part]
-    if not isinstance(node, list):
-        raise ValueError(f"{key}: is not an array")
-    return node
 
 
 @dataclass(frozen=True)
@@ -144,17 +151,20 @@ class CaseEvaluator:
             outcome = run_task(RunTask(self.source, self.source, data, self.integrator))
             outcome_status, message, warnings = outcome.status, outcome.message, outcome.warnings
             metrics = outcome.result.metrics if outcome.ok else {}
-        row = {
-            "run_id": point.run_id or self.run_id(point.inputs),
-            "status": outcome_status,
-            "error": message,
-            "wall_time_s": time.perf_counter() - started,
-            "case_sha256": _sha256(data),
-            "warnings": json.dumps(sorted(set(warnings))),
-            **program_columns(),
-            **point.inputs,
-        }
-        columns = flatten_metrics(metrics)
+        row = row_head(
+            point.run_id or self.run_id(point.inputs),
+            point,
+            outcome_status,
+            message,
+            time.perf_counter() - started,
+            _sha256(data),
+            sorted(set(warnings)),
+        )
+        try:
+            columns = flatten_metrics(metrics)
+        except ValueError as error:  # a NaN inside a list metric
+            columns = {}
+            row["status"], row["error"] = "failed", f"non-finite summary metric: {error}"
         non_finite = [name for name, value in columns.items() if isinstance(value, float) and not math.isfinite(value)]
         if non_finite:  # never a NaN stored as a result
             row["status"], row["error"] = "failed", f"non-finite summary metric(s): {', '.join(non_finite[:5])}"
@@ -187,14 +197,9 @@ class FunctionEvaluator:
             outputs = function(copy.copy(point.inputs))
             rows.append(
                 {
-                    "run_id": point.run_id or self.run_id(point.inputs),
-                    "status": "ok",
-                    "error": "",
-                    "wall_time_s": time.perf_counter() - started,
-                    "case_sha256": None,
-                    "warnings": "[]",
-                    **program_columns(),
-                    **point.inputs,
+                    **row_head(
+                        point.run_id or self.run_id(point.inputs), point, "ok", "", time.perf_counter() - started
+                    ),
                     **outputs,
                 }
             )

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from ..cases import CaseError, load_case, parse_case, read_case_data
 from ..cases.base import did_you_mean
+from ..cases.overrides import leaves
 from . import analysis
 from .designs import DesignPoint, design_points, nominal_values
 from .engine import Engine, EngineStats
@@ -28,16 +29,13 @@ __all__ = ["Study", "StudyResult", "load_study", "BASE_INDEX"]
 BASE_INDEX = -1
 
 
-def _dotted_keys(data, prefix: str = "") -> list[str]:
-    keys = []
-    for name, value in data.items():
-        key = f"{prefix}{name}"
-        if isinstance(value, dict):
-            keys += _dotted_keys(value, f"{key}.")
-        elif isinstance(value, list) and value and not isinstance(value[0], dict):
-            keys += [key] + [f"{key}.{k}" for k in range(len(value))]
-        else:
-            keys.append(key)
+def _settable_keys(data) -> set[str]:
+    """Every dotted key a factor may name: each value of the case, and each element of an array of numbers."""
+    keys = set()
+    for key, value in leaves(data).items():
+        keys.add(key)
+        if isinstance(value, list):
+            keys.update(f"{key}.{index}" for index in range(len(value)))
     return keys
 
 
@@ -102,24 +100,13 @@ class Study:
 
     def _reference_rows(self, store) -> dict:
         """The rows of the reference cases (run once each, in this process, kept in the store)."""
-        rows = {}
-        for label, evaluator in self.references.items():
-            base = DesignPoint(BASE_INDEX, {})
-            stored = _rows_of(evaluator, [base], store)
-            rows[label] = stored[0] if stored else evaluator([base])[0]
-            if not stored:
-                store.append([rows[label]])
-        return rows
+        return {label: _case_row(evaluator, store) for label, evaluator in self.references.items()}
 
     def _base_outputs(self, store) -> dict:
         """Run the base case once (row -1): the reference of relative constraints, and a check of the outputs."""
         if self.base_data is None:
             return {}
-        base = DesignPoint(BASE_INDEX, {})
-        stored = _rows_of(self.evaluator, [base], store)
-        row = stored[0] if stored else self.evaluator([base])[0]
-        if not stored:
-            store.append([row])
+        row = _case_row(self.evaluator, store)
         if row["status"] != "ok":
             raise CaseError(self.source, [("base_case", f"the base case does not run: {row['error']}")])
         missing = [output for output in self.spec.outputs if output not in row]
@@ -127,6 +114,17 @@ class Study:
             hint = did_you_mean(missing[0], [key for key in row if key not in ("run_id", "status", "error")])
             raise CaseError(self.source, [("outputs", f"{missing[0]!r} is not a summary metric{hint}")])
         return {output: row[output] for output in self.spec.outputs}
+
+
+def _case_row(evaluator, store) -> dict:
+    """The row of an evaluator's case as it stands (row -1): from the store, or run here and stored."""
+    point = DesignPoint(BASE_INDEX, {})
+    stored = _rows_of(evaluator, [point], store)
+    if stored:
+        return stored[0]
+    [row] = evaluator([point])
+    store.append([row])
+    return row
 
 
 def _add(total: EngineStats, part: EngineStats) -> None:
@@ -245,7 +243,7 @@ def load_study(path) -> Study:
     if base.kind not in ("synchronizer", "gearshift"):
         raise CaseError(source, [("base_case", f"must be a synchronizer or gearshift case (got kind {base.kind!r})")])
     base_data = read_case_data(base_path)
-    known = set(_dotted_keys(point_case_data(base_data, spec.fixed, {}) if spec.fixed else base_data))
+    known = _settable_keys(point_case_data(base_data, spec.fixed, {}))
     for group in ("factor", "noise"):
         for index, factor in enumerate(getattr(spec, group)):
             if factor.key not in known:
