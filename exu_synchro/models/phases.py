@@ -409,6 +409,13 @@ class PhaseModel:
         Constants the results need (geometry, derived inputs).
     report_phases : mapping, optional
         Engine phase -> the phase reported to the user (default: the same).
+    state_coordinates : sequence of int, optional
+        Coordinates that carry a non-mechanical state of a first-order law in
+        their velocity (a pneumatic chamber's pressure: ``M_ii = 1`` and the
+        applied "force" is the state's rate). They hold no kinetic energy:
+        :attr:`energy_mass_matrix` leaves them out, and a model's
+        ``power_terms`` books the mechanical work of the state (the pressure
+        force on a piston), never the product of the rate and the state.
     """
 
     coordinate_names: Sequence[str]
@@ -429,6 +436,7 @@ class PhaseModel:
     outputs: Sequence[OutputSeries] = ()
     values: Sequence[OutputValue] = ()
     report_phases: Mapping[str, str] | None = None
+    state_coordinates: Sequence[int] = ()
 
     def __post_init__(self):
         n = len(self.coordinate_names)
@@ -443,6 +451,9 @@ class PhaseModel:
         for name in ("mass_matrix", "stiffness_matrix", "damping_matrix", "initial_positions", "initial_velocities"):
             if not np.all(np.isfinite(getattr(self, name))):
                 raise ValueError(f"the {name.replace('_', ' ')} is not finite (an input at the edge of its range?)")
+        self.state_coordinates = tuple(int(index) for index in self.state_coordinates)
+        if any(not 0 <= index < n for index in self.state_coordinates):
+            raise ValueError(f"state coordinates {self.state_coordinates} outside 0..{n - 1}")
         if self.initial_phase not in self.phases:
             raise ValueError(f"initial phase {self.initial_phase!r} is not declared")
         for phase in self.phases.values():
@@ -458,6 +469,15 @@ class PhaseModel:
     @property
     def size(self) -> int:
         return len(self.coordinate_names)
+
+    @property
+    def energy_mass_matrix(self) -> np.ndarray:
+        """The mass matrix of the kinetic energy: :attr:`mass_matrix` without the state coordinates."""
+        if not self.state_coordinates:
+            return self.mass_matrix
+        mechanical = np.ones(self.size)
+        mechanical[list(self.state_coordinates)] = 0.0
+        return self.mass_matrix * np.outer(mechanical, mechanical)
 
     def value(self, name: str):
         """The declared :class:`OutputValue` of that name."""

@@ -1,6 +1,8 @@
 """The energy balance of a run: the one definition of its relative error.
 
-Over a run, the change of kinetic energy ``T`` and of the elastic energy of
+Over a run, the change of kinetic energy ``T`` (of the mechanical
+coordinates: a model's state coordinates, such as a chamber pressure, hold
+none, :attr:`~exu_synchro.models.phases.PhaseModel.energy_mass_matrix`) and of the elastic energy of
 the linear parts ``V`` must equal the work of every named source (applied
 forces, guide contacts, damping, constraints; dissipation counts negative)
 minus the kinetic energy the impulsive switches removed::
@@ -35,7 +37,7 @@ __all__ = [
 def _mechanical_energy(model, history, sample: int) -> float:
     """``T + V`` [J] of the linear parts at one sample."""
     q, v = history.positions[sample], history.velocities[sample]
-    return float(0.5 * v @ model.mass_matrix @ v + 0.5 * q @ model.stiffness_matrix @ q)
+    return float(0.5 * v @ model.energy_mass_matrix @ v + 0.5 * q @ model.stiffness_matrix @ q)
 
 
 def energy_residual(model, history) -> float:
@@ -82,5 +84,5 @@ def energy_balance_error(model, history) -> float:
 
 def kinetic_energy_change(model, history) -> float:
     """``T_end - T_0`` [J]."""
-    v = history.velocities
-    return float(0.5 * v[-1] @ model.mass_matrix @ v[-1] - 0.5 * v[0] @ model.mass_matrix @ v[0])
+    v, mass = history.velocities, model.energy_mass_matrix
+    return float(0.5 * v[-1] @ mass @ v[-1] - 0.5 * v[0] @ mass @ v[0])

@@ -254,7 +254,7 @@ class Recorder:
         self.phase_index.append(len(self.phases) - 1)
 
     def impulse(self, t: float, phase: str, before: np.ndarray, after: np.ndarray):
-        mass = self.model.mass_matrix
+        mass = self.model.energy_mass_matrix
         loss = 0.5 * (before @ mass @ before - after @ mass @ after)
         if abs(loss) > 0.0 or np.any(before != after):
             self.impulses.append(

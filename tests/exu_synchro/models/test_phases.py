@@ -192,3 +192,50 @@ def test_exudyn_computes_the_compiled_cone_law(case_data, stroke, stroke_rate, s
     assert exudyn == pytest.approx(python, rel=1e-9, abs=1e-9)
     assert python[psi] == pytest.approx(parts.synchronizer.cone_torque(q, v), rel=1e-12)
     assert (python[psi] != 0.0) == (stroke > 0.0)
+
+
+def test_a_state_coordinate_holds_no_kinetic_energy_and_both_integrators_close_the_balance():
+    """A piston pushed by a first-order pressure state: ``p' = (p_s - p) / tau``, ``m x'' = A p``.
+
+    The pressure is the velocity of a state coordinate (``M = 1``, "force" its
+    rate). Closed form: ``p = p_s (1 - exp(-t / tau))`` from rest, so the
+    piston speed is ``A p_s (t - tau (1 - exp(-t / tau))) / m``; the work of
+    ``A p`` is the piston's kinetic energy alone (the state holds none).
+    """
+    mass, area, supply, tau, end = 0.5, 2.0, 3.0, 0.01, 0.03
+
+    def force(t, q, v):
+        return np.array([area * v[1], (supply - v[1]) / tau])
+
+    def jacobian(t, q, v):
+        return np.zeros((2, 2)), np.array([[0.0, area], [0.0, -1.0 / tau]])
+
+    def model():
+        phase = Phase("push", (), force, (Event("done", lambda s: s.t - end, None),), jacobian=jacobian)
+        return PhaseModel(
+            coordinate_names=("x", "pressure_state"),
+            mass_matrix=np.diag([mass, 1.0]),
+            initial_positions=np.zeros(2),
+            initial_velocities=np.zeros(2),
+            constraints={},
+            phases={"push": phase},
+            initial_phase="push",
+            end_time=1.0,
+            power_terms=lambda t, q, v, name: {"pressure": area * v[1] * v[0]},
+            state_coordinates=(1,),
+        )
+
+    assert np.array_equal(model().energy_mass_matrix, np.diag([mass, 0.0]))
+    speed = area * supply * (end - tau * (1.0 - math.exp(-end / tau))) / mass
+    exudyn = integrate(model(), "exudyn", settings=SolverSettings(step_size=1e-5, spectral_radius=0.9))
+    radau = integrate(model(), "radau", rtol=1e-9, atol=1e-12)
+    for history in (exudyn, radau):
+        # generalized-alpha at 0.01 ms: second order, 1e-5 relative on this smooth push (RADAU5: 1e-8)
+        assert history.velocities[-1, 0] == pytest.approx(speed, rel=1e-4)
+        assert history.velocities[-1, 1] == pytest.approx(supply * (1.0 - math.exp(-end / tau)), rel=1e-4)
+        kinetic = 0.5 * mass * history.velocities[-1, 0] ** 2
+        assert kinetic == pytest.approx(history.supplied_work["pressure"], rel=1e-4)
+    with pytest.raises(ValueError, match="state coordinates"):
+        PhaseModel(
+            ("x",), np.eye(1), [0.0], [0.0], {}, {"push": model().phases["push"]}, "push", 1.0, state_coordinates=(3,)
+        )
