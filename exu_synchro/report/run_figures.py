@@ -13,8 +13,6 @@ the figure once more to measure it.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from ..units import RPM_PER_RAD_S
@@ -22,20 +20,15 @@ from .files import save_figure
 
 __all__ = [
     "new_figure",
-    "plot_result",
     "plot_gearshift",
     "plot_synchronizer",
-    "save_figures",
     "shade_phases",
     "plain_text",
     "decimate",
     "fixed_margins",
-    "RUN_FIGURES",
 ]
 
 DPI = 110
-#: figure name -> file written by :func:`save_figures`
-RUN_FIGURES = {"performance": "performance.png"}
 
 
 def new_figure(**options):
@@ -139,13 +132,6 @@ def shade_phases(axes, phases, label: bool = False):
                 fontsize=7,
                 transform=axes.get_xaxis_transform(),
             )
-
-
-def plot_result(result, path=None):
-    """The run's main figure: seed 000 Fig. 29 for a synchronizer, seed 003 Figs. 9-12 for a gear shift."""
-    if result.kind == "gearshift":
-        return plot_gearshift(result, path)
-    return plot_synchronizer(result, path)
 
 
 def plot_gearshift(result, path=None):
@@ -275,10 +261,3 @@ def plot_synchronizer(result, path=None):
     if path is not None:
         save_figure(figure, path, DPI)
     return figure
-
-
-def save_figures(result, out_dir) -> dict[str, Path]:
-    """Write the run's figures (:data:`RUN_FIGURES`) as PNG into ``out_dir``; returns name -> path."""
-    path = Path(out_dir) / RUN_FIGURES["performance"]
-    plot_result(result, path)
-    return {"performance": path}

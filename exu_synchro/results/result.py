@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..report.files import atomic_write
-from ..report.run_figures import RUN_FIGURES, plot_result, save_figures
+from ..report.result_figures import RUN_FIGURES, plot_result, save_figures
 from .display import result_html, result_repr
 from .provenance import provenance
 from .tables import column_units, csv_header, to_dataframe, write_parquet
