@@ -5,7 +5,9 @@ run that fails is a row with its status and message. It is shipped once to
 every Dask worker and called with a batch of points.
 
 A row is a flat dictionary: ``run_id``, ``status`` (``ok``, ``bad input``,
-``failed``), ``error``, ``wall_time_s``, ``case_sha256``, ``warnings``, the
+``failed``), ``error``, ``wall_time_s``, ``case_sha256`` (the digest of the
+validated case, the one summary.json's provenance gives; empty when the
+point's case did not validate), ``warnings``, the
 program that ran it (``exu_synchro_version``, ``exudyn_version``,
 ``program_sha256``: the digest of the source, so rows from a cluster with
 another install show it), the point's inputs by their dotted keys, and every
@@ -29,6 +31,7 @@ from typing import Any
 
 from ..cases.overrides import OverrideError, apply_overrides, merged, value_at
 from ..comparison.store import fingerprint, program_versions
+from ..results import case_sha256
 from .benchmark_functions import FUNCTIONS
 
 __all__ = ["CaseEvaluator", "FunctionEvaluator", "flatten_metrics", "point_case_data", "program_columns", "row_head"]
@@ -140,7 +143,7 @@ class CaseEvaluator:
 
     def _row(self, point) -> dict:
         started = time.perf_counter()
-        data = None
+        digest = None
         try:
             data = point_case_data(self.base_data, self.fixed, point.inputs)
         except Exception as error:  # a key that cannot be set is a bad input of this run, not of the study
@@ -151,13 +154,15 @@ class CaseEvaluator:
             outcome = run_task(RunTask(self.source, self.source, data, self.integrator))
             outcome_status, message, warnings = outcome.status, outcome.message, outcome.warnings
             metrics = outcome.result.metrics if outcome.ok else {}
+            if outcome.result is not None:  # a failed run's partial result has its validated case too
+                digest = case_sha256(outcome.result.case)
         row = row_head(
             point.run_id or self.run_id(point.inputs),
             point,
             outcome_status,
             message,
             time.perf_counter() - started,
-            _sha256(data),
+            digest,
             sorted(set(warnings)),
         )
         try:
@@ -170,12 +175,6 @@ class CaseEvaluator:
             row["status"], row["error"] = "failed", f"non-finite summary metric(s): {', '.join(non_finite[:5])}"
         row.update(columns)
         return row
-
-
-def _sha256(data) -> str | None:
-    if data is None:
-        return None
-    return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()
 
 
 @dataclass(frozen=True)

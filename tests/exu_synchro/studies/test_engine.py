@@ -8,12 +8,16 @@ import sys
 import textwrap
 import threading
 import time
+import warnings
 from pathlib import Path
 
 import pytest
 
+from exu_synchro.cases import parse_case
+from exu_synchro.results import case_sha256
 from exu_synchro.studies import load_study
 from exu_synchro.studies.engine import SERIAL
+from exu_synchro.studies.evaluators import point_case_data
 from exu_synchro.studies.store import StudyStore
 
 CASES = Path(__file__).resolve().parents[3] / "cases"
@@ -52,6 +56,19 @@ def serial_rows(tmp_path_factory):
     result = load_study(study_file).run(folder / "out", scheduler=SERIAL, progress=False)
     assert result.stats.failed == 0 and result.stats.run == 6  # the base case runs in the client, before
     return study_file, _comparable(folder / "out")
+
+
+def test_a_row_names_its_case_by_the_digest_of_its_summary(serial_rows):
+    """A row's ``case_sha256`` is the provenance digest of the validated case the point ran."""
+    study_file, rows = serial_rows
+    study = load_study(study_file)
+    row = rows.iloc[0]
+    inputs = {key: float(row[key]) for key in ("cone.friction_coefficient", "shift_force.force_N.1")}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the shipped case's provenance warnings are tested elsewhere
+        case = parse_case(point_case_data(study.base_data, study.spec.fixed, inputs))
+    assert row["case_sha256"] == case_sha256(case)
+    assert rows["case_sha256"].nunique() == len(rows)
 
 
 def test_local_cluster_gives_the_serial_rows_bit_for_bit(serial_rows, tmp_path):
@@ -134,7 +151,9 @@ def test_killing_a_worker_loses_no_row_and_doubles_none(write_study, external_cl
 CLIENT = textwrap.dedent(
     """
     import sys
-    from exu_synchro.studies import load_study
+    from exu_synchro.cases import parse_case
+from exu_synchro.results import case_sha256
+from exu_synchro.studies import load_study
 
     if __name__ == "__main__":
         load_study(sys.argv[1]).run(sys.argv[2], scheduler="serial", progress=False)
