@@ -9,7 +9,9 @@ A part is written to a temporary name and renamed (atomic on POSIX), so a
 study whose client or worker is killed leaves only whole parts: every finished
 row is kept, and a re-run skips the run ids already there. A run id appears in
 one part only, unless two clients wrote it at once; :meth:`StudyStore.rows`
-keeps the first of any duplicate, so a reader never sees a run twice.
+keeps the first of any duplicate, so a reader never sees a run twice. A part
+is never changed once it is there, so a store reads each part once and keeps
+it (a study that asks for its rows after every batch reads the new part only).
 
 What a row holds is the evaluator's business (:mod:`~exu_synchro.studies.evaluators`).
 """
@@ -36,6 +38,7 @@ class StudyStore:
     def __init__(self, folder):
         self.folder = Path(folder)
         self.rows_folder = self.folder / ROWS_FOLDER
+        self._tables: dict[Path, object] = {}  # part -> its pyarrow table, read once
 
     def write_description(self, description: dict) -> None:
         """Write ``study.json``: what the study is (its data, size, program)."""
@@ -62,22 +65,29 @@ class StudyStore:
     def _parts(self) -> list[Path]:
         return sorted(self.rows_folder.glob("part-*.parquet")) if self.rows_folder.is_dir() else []
 
-    def finished_ids(self) -> set[str]:
-        """Run ids already in the store."""
+    def _tables_of_parts(self) -> list:
+        """The table of every part, in part order; a part not seen before is read now."""
         import pyarrow.parquet as pq
 
+        parts = self._parts()
+        for part in parts:
+            if part not in self._tables:
+                self._tables[part] = pq.read_table(part)
+        return [self._tables[part] for part in parts]
+
+    def finished_ids(self) -> set[str]:
+        """Run ids already in the store."""
         found = set()
-        for part in self._parts():
-            found.update(pq.read_table(part, columns=["run_id"]).column("run_id").to_pylist())
+        for table in self._tables_of_parts():
+            found.update(table.column("run_id").to_pylist())
         return found
 
     def rows(self):
         """Every stored row as a pandas DataFrame (one row per run id; columns of all parts)."""
         import pandas as pd
         import pyarrow as pa
-        import pyarrow.parquet as pq
 
-        parts = [pq.read_table(part) for part in self._parts()]
+        parts = self._tables_of_parts()
         if not parts:
             return pd.DataFrame({"run_id": pd.Series([], dtype=str)})
         table = pa.concat_tables(parts, promote_options="permissive").to_pandas()
