@@ -1,7 +1,8 @@
 """Side-by-side comparison of cases: parallel runs, metrics, differences, verdicts, duty cycles.
 
 The public names are imported on first use (PEP 562), so that a module that
-needs only the run store (the study engine, say) does not import the engine.
+needs only the run store (the study engine, say) does not import the engine;
+the names are therefore listed here too, and a test keeps the two lists one.
 """
 
 import importlib

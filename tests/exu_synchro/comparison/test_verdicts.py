@@ -108,3 +108,13 @@ def test_a_gearshift_comparison_widens_the_tie_by_the_integrator_spread():
     gearshifts = {"a": {"kind": "gearshift"}, "b": {"kind": "gearshift"}}
     assert _spread_of(gearshifts) is MEASURED_INTEGRATOR_SPREAD
     assert _spread_of({"a": {"kind": "synchronizer"}, "b": {"kind": "gearshift"}}) is None
+
+
+def test_the_lazy_package_offers_exactly_the_comparison_module_names():
+    """exu_synchro.comparison lists its names without importing the engine: the list must stay the module's."""
+    import exu_synchro.comparison as package
+    from exu_synchro.comparison import comparison
+
+    assert sorted(package.__all__) == sorted(comparison.__all__)
+    for name in package.__all__:
+        assert getattr(package, name) is getattr(comparison, name)
