@@ -23,18 +23,8 @@ def test_end_values(law):
 
 
 @pytest.mark.parametrize("law", ALL, ids=IDS)
-def test_derivatives_match_numerical_differentiation(law):
-    # central differences with step 1e-5 beta: truncation ~ (1e-5)^2 * y''' ~ 1e-9
-    # of the peak, round-off ~ 1e-16 / 1e-5 = 1e-11; tolerance 1e-6 of the peak
-    # value of each derivative. Points stay 2 steps away from the rise ends.
-    step = 1e-5 * BETA
-    theta = np.linspace(0.001, 0.999, 997) * BETA
-    pairs = [(law.lift, law.velocity), (law.velocity, law.acceleration), (law.acceleration, law.jerk)]
-    for f, df in pairs:
-        numeric = (f(theta + step) - f(theta - step)) / (2 * step)
-        exact = df(theta)
-        scale = max(np.abs(exact).max(), H / BETA**3 * 1e-3)
-        assert np.abs(numeric - exact).max() <= 1e-6 * scale
+def test_derivatives_match_numerical_differentiation(law, assert_derivatives_of_the_lift):
+    assert_derivatives_of_the_lift(law, BETA, floor=H / BETA**3 * 1e-3)
 
 
 @pytest.mark.parametrize("law", ALL, ids=IDS)

@@ -43,15 +43,8 @@ def test_every_member_keeps_the_dwell_conditions(law):
 
 
 @pytest.mark.parametrize("law", RANDOM_LAWS, ids=repr)
-def test_velocity_acceleration_and_jerk_are_the_derivatives_of_the_lift(law):
-    # central differences as in test_motion_laws: truncation ~1e-10 of the peak, round-off ~1e-11
-    step = 1e-5 * BETA
-    theta = np.linspace(0.001, 0.999, 997) * BETA
-    pairs = [(law.lift, law.velocity), (law.velocity, law.acceleration), (law.acceleration, law.jerk)]
-    for f, df in pairs:
-        numeric = (f(theta + step) - f(theta - step)) / (2 * step)
-        exact = df(theta)
-        assert np.abs(numeric - exact).max() <= 1e-6 * np.abs(exact).max()
+def test_velocity_acceleration_and_jerk_are_the_derivatives_of_the_lift(law, assert_derivatives_of_the_lift):
+    assert_derivatives_of_the_lift(law, BETA)
 
 
 @pytest.mark.parametrize("law", RANDOM_LAWS[::4], ids=repr)
