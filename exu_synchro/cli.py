@@ -217,6 +217,7 @@ def _run(arguments) -> int:
         "duty_cycle": "a duty cycle is a shift schedule, not a case to run: "
         "use exu-synchro compare CASE ... --duty-cycle FILE",
         "study": "a study file runs many cases: use exu-synchro study FILE",
+        "scenario_set": "a scenario set is the shift situations of a concept study, not a case to run",
     }
     if case.kind in not_a_run:
         raise CaseError(arguments.case, [("kind", not_a_run[case.kind])])

@@ -27,6 +27,7 @@ from .duty_cycle import DutyCycle
 from .gearshift import GearshiftCase
 from .limits import MAX_FILE_BYTES
 from .overrides import OverrideError, apply_overrides, merged, without
+from .scenario_set import ScenarioSet
 from .study import StudyCase
 from .synchronizer import SynchronizerCase
 
@@ -50,6 +51,7 @@ SCHEMAS = {
     "gearshift": GearshiftCase,
     "duty_cycle": DutyCycle,
     "study": StudyCase,
+    "scenario_set": ScenarioSet,
 }
 
 #: case kind -> {old key: new key}; an old key is refused with the name to use instead

@@ -42,6 +42,10 @@ like the case's own, e.g. ``[fixed.cam] motion_law = "polynomial_family"``).
 and shown beside the design's runs (the standard laws beside an optimised one).
 Instead of a case, ``function = "ishigami"`` evaluates a test function of
 sensitivity analysis with known indices, to check the machinery.
+``scenarios = "set.toml"`` (a scenario set, relative to the study file) runs
+every design point once per scenario; the outputs are then common measures
+(``shift_time``, ``friction_work`` ...), each the scenario-weighted mean, and a
+point that fails in one scenario fails (:mod:`exu_synchro.studies.scenarios`).
 """
 
 from __future__ import annotations
@@ -205,11 +209,14 @@ class StudyCase(CaseModel):
     fixed: dict[str, Any] = Field(default_factory=dict)
     references: list[Annotated[str, Field(max_length=1000)]] = Field(default_factory=list, max_length=50)
     optimisation: StudyOptimisation | None = None
+    scenarios: Annotated[str, Field(max_length=1000)] | None = None
 
     @model_validator(mode="after")
     def _consistent(self):
         if (self.base_case is None) == (self.function is None):
             raise ValueError("base_case: give exactly one of base_case (a case file) or function (a test function)")
+        if self.scenarios is not None and self.function is not None:
+            raise ValueError("scenarios: a test function has no case to put into scenarios")
         if self.function is not None and (self.fixed or self.references):
             raise ValueError(f"{'fixed' if self.fixed else 'references'}: a test function has no case to compare")
         keys = [factor.key for factor in self.factor + self.noise]

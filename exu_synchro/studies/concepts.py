@@ -34,6 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..results.measures import MEASURES
+
 __all__ = [
     "MEASURES",
     "robust_measures",
@@ -46,19 +48,6 @@ __all__ = [
     "weight_sensitivity",
     "ConceptOptima",
 ]
-
-#: the common performance measures, every one minimized: name -> (unit, meaning)
-MEASURES = {
-    "shift_time": ("s", "from the shift command to the end of engagement"),
-    "synchronization_time": ("s", "from the shift command to matched speeds"),
-    "friction_work": ("J", "energy dissipated in the synchronizer's friction and contacts"),
-    "specific_friction_work": ("J/mm^2", "friction work per unit of friction area"),
-    "peak_shift_force": ("N", "largest actuator force on the sleeve"),
-    "shift_force_integral": ("N s", "integral of the shift force over the synchronization"),
-    "second_bump": ("N", "largest sleeve force after the blocker releases"),
-    "peak_driveline_torque": ("N m", "largest torque in the driveline couplings"),
-    "driveline_torque_vibration": ("N m", "peak-to-peak torque oscillation after engagement"),
-}
 
 
 def _check_measures(rows, measures) -> None:

@@ -16,11 +16,15 @@ from pathlib import Path
 from ..cases import CaseError, load_case, parse_case, read_case_data
 from ..cases.base import did_you_mean
 from ..cases.overrides import leaves
+from ..cases.scenario_set import scenario_overrides
+from ..models import BUILDERS
+from ..results.measures import MEASURES, MEASURES_OF_KIND
 from . import analysis
 from .designs import DesignPoint, design_points, nominal_values
 from .engine import Engine, EngineStats
 from .evaluators import CaseEvaluator, FunctionEvaluator, point_case_data
 from .optimisation import optimise, pareto_front
+from .scenarios import ScenarioEvaluator
 from .store import StudyStore
 
 __all__ = ["Study", "StudyResult", "load_study", "BASE_INDEX"]
@@ -229,6 +233,34 @@ class StudyResult:
         return self.analysis
 
 
+def _scenario_evaluator(spec, source: str, folder: Path, base, base_data: dict, base_source: str):
+    """The evaluator of a study over a scenario set; its outputs must be common measures of the base's kind."""
+    scenario_path = (folder / spec.scenarios).resolve()
+    scenario_set = load_case(scenario_path)
+    if scenario_set.kind != "scenario_set":
+        raise CaseError(source, [("scenarios", f"must be a scenario set (got kind {scenario_set.kind!r})")])
+    if base.kind not in MEASURES_OF_KIND:
+        reason = f"a {base.kind} case gives no common measures (kinds that do: {sorted(MEASURES_OF_KIND)})"
+        raise CaseError(source, [("scenarios", reason)])
+    for index, output in enumerate(spec.outputs):
+        if output not in MEASURES:
+            raise CaseError(
+                source, [(f"outputs.{index}", f"{output!r} is no common measure{did_you_mean(output, MEASURES)}")]
+            )
+    for scenario in scenario_set.scenario:  # a scenario the concept cannot represent: refused before any run
+        scenario_overrides(base.kind, base_data, scenario, str(scenario_path))
+    return ScenarioEvaluator(
+        base_data,
+        base_source,
+        spec.fixed,
+        spec.integrator,
+        base.kind,
+        tuple(scenario_set.scenario),
+        tuple(spec.outputs),
+        spec.design.runs_per_task or 1,
+    )
+
+
 def load_study(path) -> Study:
     """Read and validate a study file and its base case; :class:`CaseError` on bad input."""
     path = Path(path)
@@ -240,8 +272,9 @@ def load_study(path) -> Study:
         return Study(spec, source, None, FunctionEvaluator(spec.function, spec.design.runs_per_task or 512))
     base_path = (path.parent / spec.base_case).resolve()
     base = load_case(base_path)
-    if base.kind not in ("synchronizer", "gearshift"):
-        raise CaseError(source, [("base_case", f"must be a synchronizer or gearshift case (got kind {base.kind!r})")])
+    if base.kind not in BUILDERS:
+        reason = f"must be a case that runs (kinds {sorted(BUILDERS)}; got kind {base.kind!r})"
+        raise CaseError(source, [("base_case", reason)])
     base_data = read_case_data(base_path)
     known = _settable_keys(point_case_data(base_data, spec.fixed, {}))
     for group in ("factor", "noise"):
@@ -256,7 +289,12 @@ def load_study(path) -> Study:
                         )
                     ],
                 )
-    evaluator = CaseEvaluator(base_data, str(base_path), spec.fixed, spec.integrator, spec.design.runs_per_task or 1)
+    if spec.scenarios is None:
+        evaluator = CaseEvaluator(
+            base_data, str(base_path), spec.fixed, spec.integrator, spec.design.runs_per_task or 1
+        )
+    else:
+        evaluator = _scenario_evaluator(spec, source, path.parent, base, base_data, str(base_path))
     references = {}
     for index, reference in enumerate(spec.references):
         reference_path = (path.parent / reference).resolve()
