@@ -8,14 +8,15 @@ the models as ``radius`` in metres. :data:`SUFFIX_TO_SI` is that one table.
 
 Suffix spelling: juxtaposed symbols multiply, an underscore divides
 (``kgm2`` = kg m^2, ``N_m`` = N/m, ``Nm`` = N m, ``Ns_m`` = N s/m, ``m_s`` =
-m/s, ``kg_m3`` = kg/m^3). docs/conventions.md lists every suffix.
+m/s, ``kg_m3`` = kg/m^3, ``N_mm`` = N/mm, ``l_s_bar`` = dm^3/(s bar), the
+sonic conductance of a pneumatic valve). docs/conventions.md lists every suffix.
 """
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["RPM", "RPM_PER_RAD_S", "MM", "MS", "SUFFIX_TO_SI", "split_suffix"]
+__all__ = ["RPM", "RPM_PER_RAD_S", "MM", "MS", "BAR", "SUFFIX_TO_SI", "split_suffix"]
 
 #: rad/s per rpm
 RPM = 2.0 * math.pi / 60.0
@@ -25,6 +26,8 @@ RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
 MM = 1e-3
 #: s per ms
 MS = 1e-3
+#: Pa per bar
+BAR = 1e5
 
 
 def _scaled(factor):
@@ -53,6 +56,17 @@ SUFFIX_TO_SI = {
     "Nm_rad": (float, "N m/rad"),
     "Nms": (float, "N m s/rad"),
     "GPa": (_scaled(1e9), "Pa"),
+    "MPa": (_scaled(1e6), "Pa"),
+    "kPa": (_scaled(1e3), "Pa"),
+    "Pa": (float, "Pa"),
+    "bar": (_scaled(BAR), "Pa"),
+    "K": (float, "K"),
+    "mm_s": (_scaled(MM), "m/s"),
+    "N_mm": (_scaled(1.0 / MM), "N/m"),
+    "mm2": (_scaled(MM**2), "m^2"),
+    "cm3": (_scaled(1e-6), "m^3"),
+    "m3": (float, "m^3"),
+    "l_s_bar": (_scaled(1e-3 / BAR), "m^3/(s Pa)"),
 }
 
 
