@@ -218,9 +218,14 @@ def _run(arguments) -> int:
         "use exu-synchro compare CASE ... --duty-cycle FILE",
         "study": "a study file runs many cases: use exu-synchro study FILE",
         "scenario_set": "a scenario set is the shift situations of a concept study, not a case to run",
+        "concept_study": "a concept study runs a study per concept: use exu-synchro study FILE",
     }
     if case.kind in not_a_run:
         raise CaseError(arguments.case, [("kind", not_a_run[case.kind])])
+    if case.kind == "gear_change":  # whole gear changes run stroke by stroke (exu_synchro.gear_change)
+        from .gear_change.command import run_command
+
+        return run_command(case, arguments)
     if arguments.animate and case.kind != "gearshift":
         raise CaseError(
             arguments.case, [("--animate", "the animation draws a cam-actuated gear shift (kind gearshift)")]
@@ -313,6 +318,10 @@ def _validate(arguments) -> int:
                 from .studies import load_study  # its base case and the keys it varies, checked as a run checks them
 
                 load_study(path)
+            elif case.kind == "concept_study":
+                from .studies.concept_study import load_concept_study  # and the study of every concept
+
+                load_concept_study(path)
         except CaseError as error:
             invalid += 1
             for line in str(error).splitlines():
@@ -359,6 +368,8 @@ def _study(arguments) -> int:
     """Run a study; exit 0 when every run succeeded, 1 when some failed (their rows keep the reasons)."""
     from .studies import load_study  # validates the study file and its base case before anything runs
 
+    if load_case(arguments.study).kind == "concept_study":
+        return _concept_study(arguments)
     study = load_study(arguments.study)
     out = Path(arguments.out) if arguments.out else Path("out") / "studies" / safe_folder_name(study.name)
     check_output_folder(out)
@@ -382,6 +393,32 @@ def _study(arguments) -> int:
         )
     print(f"wrote {out / 'rows'}, {out / 'analysis.json'}, {report}")
     return EXIT_OK if result.failed.empty else EXIT_FAILED
+
+
+def _concept_study(arguments) -> int:
+    """Run a concept study (each concept's study, then level 3); exit 0, or 1 when some runs failed."""
+    from .studies.concept_study import load_concept_study
+
+    study = load_concept_study(arguments.study)
+    out = Path(arguments.out) if arguments.out else Path("out") / "studies" / safe_folder_name(study.name)
+    check_output_folder(out)
+    result = study.run(
+        out, scheduler=arguments.scheduler, workers=arguments.workers, progress=not arguments.no_progress
+    )
+    report = result.save(figures=not arguments.no_figures)
+    summary = result.summary()
+    for concept, chosen in summary["chosen"].items():
+        inputs = ", ".join(f"{key} = {value:.4g}" for key, value in chosen["inputs"].items())
+        print(f"{concept}: optimum score {chosen['score']:.4g} at {inputs}")
+    for name, verdict in summary["verdicts"].items():
+        print(f"{name}: {verdict['winner']}")
+    shares = ", ".join(f"{c} {share * 100:.0f} %" for c, share in summary["weight_sensitivity"]["shares"].items())
+    print(f"winner: {summary['winner']} (wins under random measure weights: {shares})")
+    failed = sum(found["failed"] for found in summary["failures"].values())
+    if failed:
+        print(f"error: {failed} design points failed in some scenario (see {report})", file=sys.stderr)
+    print(f"wrote {out / 'concept_study.json'}, {report}")
+    return EXIT_FAILED if failed else EXIT_OK
 
 
 def _reproducing_command(arguments, cases, duty_cycle) -> str:

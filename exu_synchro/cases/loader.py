@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from .base import CaseError, CaseModel, echo, toml_type, validated
+from .concept_study import ConceptStudy
 from .duty_cycle import DutyCycle
 from .gearshift import GearshiftCase
 from .limits import MAX_FILE_BYTES
@@ -52,6 +53,7 @@ SCHEMAS = {
     "duty_cycle": DutyCycle,
     "study": StudyCase,
     "scenario_set": ScenarioSet,
+    "concept_study": ConceptStudy,
 }
 
 #: case kind -> {old key: new key}; an old key is refused with the name to use instead

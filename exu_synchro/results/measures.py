@@ -16,22 +16,10 @@ import math
 
 import numpy as np
 
+from ..cases.measures import MEASURES
 from .result import trapezoid_integral
 
 __all__ = ["MEASURES", "MEASURES_OF_KIND", "measures_of", "synchronizer_measures"]
-
-#: name -> (unit, meaning); every measure is minimized
-MEASURES = {
-    "shift_time": ("s", "from the shift command to the end of engagement"),
-    "synchronization_time": ("s", "from the shift command to matched speeds"),
-    "friction_work": ("J", "energy dissipated in the synchronizer's friction and contacts"),
-    "specific_friction_work": ("J/mm^2", "friction work per unit of friction area"),
-    "peak_shift_force": ("N", "largest actuator force on the sleeve"),
-    "shift_force_integral": ("N s", "integral of the shift force over the synchronization"),
-    "second_bump": ("N", "largest sleeve force after the speeds are matched (through ring and gear teeth)"),
-    "peak_driveline_torque": ("N m", "largest torque in the driveline couplings"),
-    "driveline_torque_vibration": ("N m", "peak-to-peak torque oscillation after engagement"),
-}
 
 
 def _after(result, time: float) -> np.ndarray:

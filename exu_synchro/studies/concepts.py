@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..results.measures import MEASURES
+from ..cases.measures import MEASURES
 
 __all__ = [
     "MEASURES",
@@ -151,7 +151,7 @@ class _FeasibleDesigns:
         self.measures = tuple(measures)
         self.ideal, self.nadir = normalisation(combined_front(robust, measures), measures)
         self.groups = [
-            (concept, group["design"].to_numpy(), group[list(measures)].to_numpy(dtype=float))
+            (concept, group["design"].tolist(), group[list(measures)].to_numpy(dtype=float))
             for concept, group in feasible.groupby("concept", sort=True)
         ]
 
@@ -161,7 +161,7 @@ def _optima(designs: _FeasibleDesigns, measure_weights) -> ConceptOptima:
     for concept, ids, values in designs.groups:
         score = scores(values, designs.ideal, designs.nadir, measure_weights)
         index = int(np.argmin(score))
-        chosen[concept], best[concept] = ids[index].item(), float(score[index])
+        chosen[concept], best[concept] = ids[index], float(score[index])
     winner = min(best, key=best.get)
     return ConceptOptima(chosen, best, winner, designs.ideal, designs.nadir, designs.measures)
 

@@ -29,7 +29,7 @@ from ..report.run_figures import DPI
 from .figures import factor_label, infeasible_mask, output_label, output_scale, study_figures
 from .store import STUDY_FILE
 
-__all__ = ["write_study_report", "REPORT_FILE", "FIGURES_FOLDER"]
+__all__ = ["write_study_report", "page", "save_report_figures", "REPORT_FILE", "FIGURES_FOLDER"]
 
 REPORT_FILE = "report.html"
 FIGURES_FOLDER = "figures"
@@ -82,19 +82,29 @@ def write_study_report(result, folder=None, figures: bool = True) -> Path:
         The page.
     """
     out = Path(folder) if folder is not None else Path(result.folder)
-    figure_folder = out / FIGURES_FOLDER
+    drawn = save_report_figures(lambda: study_figures(result), out, figures)
+    path = out / REPORT_FILE
+    with atomic_write(path, "w", encoding="utf-8") as handle:
+        handle.write(_page(result, drawn, figures))
+    return path
+
+
+def save_report_figures(make_figures, folder: Path, figures: bool) -> list[ReportFigure]:
+    """Draw ``make_figures()`` (figures with ``key``, ``figure``, ``title``, ``caption``) into ``folder/figures``.
+
+    The PNGs of an earlier report are removed first (they would not match the
+    new page); with ``figures`` false nothing is drawn.
+    """
+    figure_folder = Path(folder) / FIGURES_FOLDER
     figure_folder.mkdir(parents=True, exist_ok=True)
     for stale in figure_folder.glob("*.png"):
         stale.unlink()
     drawn = []
     if figures:
-        for made in study_figures(result):
+        for made in make_figures():
             path = save_figure(made.figure, figure_folder / f"{made.key}.png", DPI)
             drawn.append(ReportFigure(made.key, path, made.title, made.caption))
-    path = out / REPORT_FILE
-    with atomic_write(path, "w", encoding="utf-8") as handle:
-        handle.write(_page(result, drawn, figures))
-    return path
+    return drawn
 
 
 # -- the page ---------------------------------------------------------------------------------------
@@ -116,17 +126,23 @@ def _page(result, drawn, figures: bool) -> str:
     if not result.failed.empty:
         sections.append(("failed", "Failed runs", _failed_section(result)))
     sections.append(("provenance", "Provenance", _provenance_section(result)))
-    toc = "".join(f'<li><a href="#{anchor}">{html.escape(title)}</a></li>' for anchor, title, _ in sections)
-    body = "".join(
-        f'<section id="{anchor}"><h2>{html.escape(title)}</h2>{content}</section>'
-        for anchor, title, content in sections
-    )
     title = f"Study {spec.name}"
-    created = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
-    meta = (
-        f"{html.escape(METHODS[method])}; {len(result.table)} runs, {len(result.failed)} failed; "
-        f"report written {created}"
+    meta = f"{html.escape(METHODS[method])}; {len(result.table)} runs, {len(result.failed)} failed"
+    return page(title, meta, f"<p>{_text(spec.description)}</p>", sections, figures)
+
+
+def page(title: str, meta: str, intro: str, sections, figures: bool) -> str:
+    """A self-contained report page: title, meta line (the time is added), intro, contents and sections.
+
+    ``sections`` are ``(anchor, title, HTML)``; ``meta`` and ``intro`` are HTML.
+    Without figures the page says at the top that they were skipped.
+    """
+    toc = "".join(f'<li><a href="#{anchor}">{html.escape(heading)}</a></li>' for anchor, heading, _ in sections)
+    body = "".join(
+        f'<section id="{anchor}"><h2>{html.escape(heading)}</h2>{content}</section>'
+        for anchor, heading, content in sections
     )
+    created = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     skipped = (
         ""
         if figures
@@ -138,7 +154,7 @@ def _page(result, drawn, figures: bool) -> str:
         '<meta name="viewport" content="width=device-width, initial-scale=1">'
         '<link rel="icon" href="data:,">'
         f"<title>{html.escape(title)}</title><style>{PAGE_STYLE}</style></head><body><main>"
-        f'<h1>{html.escape(title)}</h1><p class="meta">{meta}</p><p>{_text(spec.description)}</p>{skipped}'
+        f'<h1>{html.escape(title)}</h1><p class="meta">{meta}; report written {created}</p>{intro}{skipped}'
         f"<nav><ol>{toc}</ol></nav>{body}</main></body></html>\n"
     )
 

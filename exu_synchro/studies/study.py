@@ -15,10 +15,11 @@ from pathlib import Path
 
 from ..cases import CaseError, load_case, parse_case, read_case_data
 from ..cases.base import did_you_mean
+from ..cases.measures import MEASURES
 from ..cases.overrides import leaves
 from ..cases.scenario_set import scenario_overrides
 from ..models import BUILDERS
-from ..results.measures import MEASURES, MEASURES_OF_KIND
+from ..results.measures import MEASURES_OF_KIND
 from . import analysis
 from .designs import DesignPoint, design_points, nominal_values
 from .engine import Engine, EngineStats
