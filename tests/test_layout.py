@@ -21,6 +21,7 @@ LAYERS = (
     "report",
     "results",
     "simulation",
+    "gear_change",
     "reference",
     "comparison",
     "studies",

@@ -25,10 +25,13 @@ from typing import Any
 from .base import CaseError, CaseModel, echo, toml_type, validated
 from .concept_study import ConceptStudy
 from .duty_cycle import DutyCycle
+from .gear_change import GearChangeCase
 from .gearshift import GearshiftCase
+from .harpoon_shift import HarpoonShiftCase
 from .limits import MAX_FILE_BYTES
 from .overrides import OverrideError, apply_overrides, merged, without
 from .scenario_set import ScenarioSet
+from .self_energizing import SelfEnergizingCase
 from .study import StudyCase
 from .synchronizer import SynchronizerCase
 
@@ -49,11 +52,14 @@ MAX_EXTENDS_DEPTH = 8
 #: case kind -> its schema
 SCHEMAS = {
     "synchronizer": SynchronizerCase,
+    "harpoon_shift": HarpoonShiftCase,
     "gearshift": GearshiftCase,
     "duty_cycle": DutyCycle,
     "study": StudyCase,
     "scenario_set": ScenarioSet,
     "concept_study": ConceptStudy,
+    "gear_change": GearChangeCase,
+    "self_energizing": SelfEnergizingCase,
 }
 
 #: case kind -> {old key: new key}; an old key is refused with the name to use instead

@@ -56,6 +56,7 @@ class Scenario(CaseModel):
     oil_temperature_C: bounded(-40.0, 150.0, "C", "gear oil from a cold start (-40 C) to hot (150 C)") | None = None
     drag_torque_Nm: bounded(-500.0, 500.0, "Nm", "churning drag of a gear: a few N m") | None = None
     shift_force_N: bounded(1.0, 1e5, "N", "shift forces are 50 N (cars) to a few kN (trucks)") | None = None
+    supply_pressure_bar: bounded(1.1, 30.0, "bar", "absolute air supply of a shift cylinder: 5-12 bar") | None = None
 
     def given(self) -> dict[str, float]:
         """The quantities this scenario sets, by field name (in the field's unit)."""
@@ -91,6 +92,7 @@ SCENARIO_QUANTITIES = (
     "oil_temperature_C",
     "drag_torque_Nm",
     "shift_force_N",
+    "supply_pressure_bar",
 )
 
 
@@ -119,6 +121,20 @@ SCENARIO_KEYS: dict[str, dict[str, Callable[[dict, float], dict]]] = {
         "reflected_inertia_kgm2": lambda data, value: {"gear.inertia_kgm2": value},
         "oil_temperature_C": lambda data, value: {"oil.temperature_C": value},
         "shift_force_N": _force_table_scaled_to,
+    },
+    "self_energizing": {
+        "speed_difference_rpm": lambda data, value: {"clutch_gear.initial_speed_rpm": value},
+        "reflected_inertia_kgm2": lambda data, value: {"clutch_gear.inertia_kgm2": value},
+        "oil_temperature_C": lambda data, value: {"oil.temperature_C": value},
+        "drag_torque_Nm": lambda data, value: {"clutch_gear.drag_torque_Nm": value},
+        "supply_pressure_bar": lambda data, value: {"actuator.supply_pressure_bar": value},
+    },
+    "harpoon_shift": {
+        "speed_difference_rpm": lambda data, value: {
+            "initial.sleeve_speed_rpm": _value(data, "initial.gear_speed_rpm") + value
+        },
+        "reflected_inertia_kgm2": lambda data, value: {"drivetrain.motor_1_inertia_kgm2": value},
+        "supply_pressure_bar": lambda data, value: {"actuator.supply_pressure_bar": value},
     },
 }
 

@@ -26,6 +26,8 @@ def case_metrics(result) -> dict[str, object]:
         "energy_balance_error": float(m["energy_balance_error"]),
         "wall_time": float(m["wall_time"]),
     }
+    if result.kind == "self_energizing":  # the shift-effort measures of seed 001 (docs/self_energizing.md)
+        metrics.update({key: float(m[key]) for key in ("time_synchronization_integral", "peak_boost_force")})
     if result.kind == "gearshift":
         speeds = [abs(float(impact["relative_speed"])) for impact in m["impacts"]]
         metrics.update(

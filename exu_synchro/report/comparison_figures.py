@@ -42,10 +42,21 @@ OVERLAYS = {
         ("sleeve_position", "sleeve displacement [mm]", 1e3),
         ("pin_contact_force", "pin contact force [N]", 1.0),
     ),
+    "harpoon_shift": (
+        ("x_s", "sleeve displacement [mm]", 1e3),
+        ("speed_dog_gear", "dog gear speed [rpm]", 1.0),
+        ("coupling_2_torque", "coupling 2 torque [N m]", 1.0),
+    ),
     "synchronizer": (
         ("x_s", "sleeve displacement [mm]", 1e3),
         ("slip", "sleeve - gear speed [rpm]", RPM_PER_RAD_S),
         ("shift_force", "shift force [N]", 1.0),
+    ),
+    "self_energizing": (
+        ("x_s", "sleeve displacement [mm]", 1e3),
+        ("gear_relative_speed", "clutch gear relative speed [rpm]", RPM_PER_RAD_S),
+        ("shift_force", "shift force [N]", 1.0),
+        ("boost_force", "boost force [N]", 1.0),
     ),
 }
 

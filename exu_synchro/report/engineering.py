@@ -71,12 +71,25 @@ def friction_power(result) -> np.ndarray:
 
 
 def _cone(case):
-    return case.cone if case.kind == "synchronizer" else case.synchronizer.cone
+    """The friction cone of a case (a gearshift's is its synchronizer's); None for a concept without one."""
+    if case.kind == "gearshift":
+        return case.synchronizer.cone
+    return getattr(case, "cone", None)
 
 
 def engineering_quantities(result, settings: ReportSettings) -> dict[str, float]:
-    """The :data:`QUANTITIES` of one run in their display units (see the module docstring)."""
+    """The :data:`QUANTITIES` of one run in their display units (see the module docstring).
+
+    A concept without a friction cone (the Harpoon-Shift) has none of the cone's quantities.
+    """
     cone = _cone(result.case)
+    out = _cone_quantities(result, cone, settings) if cone is not None and "cone_torque" in result.series else {}
+    if "peak_cam_torque" in result.metrics:
+        out["peak_cam_torque"] = float(result.metrics["peak_cam_torque"])
+    return out
+
+
+def _cone_quantities(result, cone, settings: ReportSettings) -> dict[str, float]:
     width_mm = cone.contact_length * 1e3 if hasattr(cone, "contact_length") else settings.cone_face_width_mm
     area_mm2 = 2.0 * math.pi * cone.mean_radius * 1e3 * width_mm
     work = float(result.metrics["friction_work"])
@@ -86,7 +99,7 @@ def engineering_quantities(result, settings: ReportSettings) -> dict[str, float]
     mean_flux = settings.heat_fraction * work / (area_mm2 * 1e-6 * slip_time) if slip_time > 0 else 0.0
     effusivity = settings.cone_conductivity_W_mK * settings.cone_density_kg_m3 * settings.cone_specific_heat_J_kgK
     depth_um = settings.cone_wear_coefficient_mm3_J * work / area_mm2 * 1e3
-    out = {
+    return {
         "cone_specific_work": work / area_mm2,
         "cone_peak_specific_power": float(power.max()) / area_mm2,
         "cone_mean_specific_power": work / (area_mm2 * slip_time) if slip_time > 0 else 0.0,
@@ -94,9 +107,6 @@ def engineering_quantities(result, settings: ReportSettings) -> dict[str, float]
         "cone_wear_depth": depth_um,
         "cone_life_shifts": settings.cone_wear_limit_um / depth_um if depth_um > 0 else math.inf,
     }
-    if "peak_cam_torque" in result.metrics:
-        out["peak_cam_torque"] = float(result.metrics["peak_cam_torque"])
-    return out
 
 
 def passes(value: float, limit: float, better: str) -> bool:

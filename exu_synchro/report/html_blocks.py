@@ -139,7 +139,14 @@ SOURCES = {
     "002": "the Harpoon-Shift article",
 }
 #: the bare word "seed" in a case file means the source of its kind
-SOURCE_OF_KIND = {"gearshift": "003", "synchronizer": "000", "duty_cycle": "003"}
+SOURCE_OF_KIND = {
+    "gearshift": "003",
+    "synchronizer": "000",
+    "duty_cycle": "003",
+    "self_energizing": "001",
+    "harpoon_shift": "002",
+    "gear_change": "003",
+}
 REFERENCES = (
     'E. Pennestrì, R. Stefanelli, P. P. Valentini, L. Vita, "A dynamic simulation of cam actuated robotized '
     "gearbox\", Proc. ASME DETC'04, paper DETC04/DAC-57322, 2004.",

@@ -4,12 +4,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .harpoon_shift_figures import plot_harpoon_shift
 from .run_figures import plot_gearshift, plot_synchronizer
+from .self_energizing_figures import plot_self_energizing
 
 __all__ = ["PLOTS", "RUN_FIGURES", "plot_result", "save_figures"]
 
 #: case kind -> ``plot(result, path=None) -> Figure``: the run's main figure
-PLOTS = {"gearshift": plot_gearshift, "synchronizer": plot_synchronizer}
+PLOTS = {
+    "gearshift": plot_gearshift,
+    "synchronizer": plot_synchronizer,
+    "self_energizing": plot_self_energizing,
+    "harpoon_shift": plot_harpoon_shift,
+}
 
 #: figure name -> file written by :func:`save_figures`
 RUN_FIGURES = {"performance": "performance.png"}

@@ -8,8 +8,10 @@ series (CSV or Parquet) back into the DataFrame of ``result.to_dataframe()``.
 
 from .failed import failed_result
 from .gearshift import gearshift_result
+from .harpoon_shift import harpoon_shift_result
 from .provenance import case_sha256
 from .result import GearshiftResult, PhaseInterval, RunSeries, ShiftResult, plain, trapezoid_integral
+from .self_energizing import self_energizing_result
 from .synchronizer import synchronizer_result
 from .tables import read_timeseries
 
@@ -27,4 +29,9 @@ __all__ = [
 ]
 
 #: case kind -> function(case, model, history) -> ShiftResult
-RESULTS = {"synchronizer": synchronizer_result, "gearshift": gearshift_result}
+RESULTS = {
+    "synchronizer": synchronizer_result,
+    "gearshift": gearshift_result,
+    "harpoon_shift": harpoon_shift_result,
+    "self_energizing": self_energizing_result,
+}

@@ -9,13 +9,20 @@ from __future__ import annotations
 
 from ..solvers.history import FAILED_EVENT
 from .gearshift import gearshift_series
+from .harpoon_shift import harpoon_shift_series
 from .result import PhaseInterval, ShiftResult
+from .self_energizing import self_energizing_series
 from .synchronizer import synchronizer_series
 
 __all__ = ["failed_result", "SERIES"]
 
 #: case kind -> function(model, history) -> RunSeries
-SERIES = {"synchronizer": synchronizer_series, "gearshift": gearshift_series}
+SERIES = {
+    "synchronizer": synchronizer_series,
+    "gearshift": gearshift_series,
+    "harpoon_shift": harpoon_shift_series,
+    "self_energizing": self_energizing_series,
+}
 
 
 def failed_result(case, model, history, error, samples: int | None = None) -> ShiftResult:

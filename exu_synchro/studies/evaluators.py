@@ -31,7 +31,6 @@ from typing import Any
 
 from ..cases.overrides import OverrideError, apply_overrides, merged, value_at
 from ..comparison.store import fingerprint, program_versions
-from ..results import case_sha256
 from .benchmark_functions import FUNCTIONS
 
 __all__ = ["CaseEvaluator", "FunctionEvaluator", "flatten_metrics", "point_case_data", "program_columns", "row_head"]
@@ -150,6 +149,7 @@ class CaseEvaluator:
             outcome_status, message, metrics, warnings = "bad input", f"{self.source}: {error}", {}, []
         else:
             from ..comparison.runner import RunTask, run_task  # the engine: only where a run runs
+            from ..results import case_sha256
 
             outcome = run_task(RunTask(self.source, self.source, data, self.integrator))
             outcome_status, message, warnings = outcome.status, outcome.message, outcome.warnings

@@ -24,8 +24,6 @@ from ..cases import parse_case
 from ..cases.overrides import apply_overrides
 from ..cases.scenario_set import scenario_overrides
 from ..comparison.store import fingerprint
-from ..results import case_sha256
-from ..results.measures import measures_of
 from .evaluators import point_case_data, row_head
 
 __all__ = ["ScenarioEvaluator", "scenario_column"]
@@ -77,6 +75,7 @@ class ScenarioEvaluator:
 
     def _row(self, point) -> dict:
         from ..comparison.runner import RunTask, run_task  # the engine: only where a run runs
+        from ..results import case_sha256
 
         started = time.perf_counter()
         values: dict[str, float] = {}
@@ -120,11 +119,16 @@ class ScenarioEvaluator:
             scenario_data = apply_overrides(data, scenario_overrides(self.kind, data, scenario, self.source))
         except Exception as error:  # the scenario does not fit this concept: a bad input, named
             return "bad input", str(error), {}
+        from ..results.measures import measures_of  # with the engine: only where a run runs
+
         outcome = run_task(task_type(self.source, self.source, scenario_data, self.integrator))
         warnings.update(outcome.warnings)
         if not outcome.ok:
             return outcome.status, outcome.message, {}
-        given = measures_of(outcome.result)
+        try:
+            given = measures_of(outcome.result)
+        except ValueError as error:  # ran, but did not engage: the scenario fails (a hard constraint)
+            return "failed", str(error), {}
         missing = [name for name in self.measures if name not in given]
         if missing:
             return "bad input", f"a {self.kind} result gives no {', '.join(missing)}", {}

@@ -17,9 +17,8 @@ from ..cases import CaseError, load_case, parse_case, read_case_data
 from ..cases.base import did_you_mean
 from ..cases.measures import MEASURES
 from ..cases.overrides import leaves
-from ..cases.scenario_set import scenario_overrides
+from ..cases.scenario_set import SCENARIO_KEYS, scenario_overrides
 from ..models import BUILDERS
-from ..results.measures import MEASURES_OF_KIND
 from . import analysis
 from .designs import DesignPoint, design_points, nominal_values
 from .engine import Engine, EngineStats
@@ -240,8 +239,8 @@ def _scenario_evaluator(spec, source: str, folder: Path, base, base_data: dict, 
     scenario_set = load_case(scenario_path)
     if scenario_set.kind != "scenario_set":
         raise CaseError(source, [("scenarios", f"must be a scenario set (got kind {scenario_set.kind!r})")])
-    if base.kind not in MEASURES_OF_KIND:
-        reason = f"a {base.kind} case gives no common measures (kinds that do: {sorted(MEASURES_OF_KIND)})"
+    if base.kind not in SCENARIO_KEYS:
+        reason = f"a {base.kind} case takes no scenarios (kinds that do: {sorted(SCENARIO_KEYS)})"
         raise CaseError(source, [("scenarios", reason)])
     for index, output in enumerate(spec.outputs):
         if output not in MEASURES:

@@ -13,6 +13,7 @@ SHIPPED = (
     "robotized_2to3_cycloidal",
     "robotized_2to3_cycloidal_detailed",
     "robotized_2to3_cycloidal_motor",
+    "harpoon_shift_fig13",
 )
 
 

@@ -1,0 +1,102 @@
+"""Figures of Harpoon-Shift runs, like seed 002 Figs. 13-20: speeds and stages, input-shaft torque, sleeve travel.
+
+:func:`plot_harpoon_shift` is a run's main figure (``report.result_figures.PLOTS``);
+:func:`plot_torque_overlay` draws the coupling torque of several runs over
+the time from the first guide-ring contact (seed Figs. 16-18);
+:func:`plot_minimum_speed` the engaged/not-engaged map of a sweep of speed
+difference and spring rate with the energy criterion (seed Fig. 25, eqs. 1-3).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .files import save_figure
+from .run_figures import DPI, _line, fixed_margins, new_figure, plain_text, shade_phases
+
+__all__ = ["plot_harpoon_shift", "plot_torque_overlay", "plot_minimum_speed"]
+
+
+def plot_harpoon_shift(result, path=None):
+    """Speeds (Fig. 13), input-shaft torque (Fig. 14), sleeve travel and cylinder (Fig. 19), springs (Fig. 20)."""
+    t_ms = result.time * 1e3
+    s = result.series
+    figure = new_figure(figsize=(9, 11))
+    axes = figure.subplots(4, 1, sharex=True, gridspec_kw=fixed_margins(9, 11, right=0.9))
+    for name, label, style in (
+        ("speed_sleeve", "sleeve", "-"),
+        ("speed_gearbox", "gearbox output", ":"),
+        ("speed_dog_gear", "dog gear", "-"),
+        ("speed_guide_ring", "guide ring", "--"),
+        ("speed_motor_1", "motor 1", "-."),
+    ):
+        _line(axes[0], t_ms, s[name], label=label, ls=style)
+    axes[0].set_ylabel("speed [rpm]")
+    _line(axes[1], t_ms, s["coupling_2_torque"], label="coupling 2 (input shaft)")
+    _line(axes[1], t_ms, s["coupling_1_torque"], label="coupling 1 (motor 1)", ls="--")
+    _line(axes[1], t_ms, s["spring_torque"], label="torque springs", ls=":")
+    axes[1].set_ylabel("torque [N m]")
+    _line(axes[2], t_ms, s["x_s"] * 1e3, label="sleeve x_s")
+    axes[2].set_ylabel("sleeve travel [mm]")
+    twin = axes[2].twinx()
+    _line(twin, t_ms, s["actuator_force"], label="cylinder force", color="C3", ls="--")
+    twin.set_ylabel("cylinder force [N]")
+    _line(axes[3], t_ms, s["spring_compression_rate"], label="spring compression rate")
+    axes[3].set_ylabel("compression rate [m/s]")
+    axes[3].set_xlabel("time [ms]")
+    for i, ax in enumerate(axes):
+        shade_phases(ax, result.phases, label=(i == 0))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left")
+    metrics = result.metrics
+    outcome = (
+        f"locked up at {metrics['engagement_duration'] * 1e3:.1f} ms"
+        if metrics.get("engaged")
+        else f"not engaged (stage {metrics.get('end_stage', '?')})"
+    )
+    figure.suptitle(f"{plain_text(result.name)}: {result.integrator} integrator, {outcome}", fontsize=10)
+    if path is not None:
+        save_figure(figure, path, DPI)
+    return figure
+
+
+def plot_torque_overlay(results, labels, path=None):
+    """Coupling-2 torque of several runs from their first guide-ring contact (stage 4), like seed Figs. 16-18."""
+    figure = new_figure(figsize=(8, 4.5))
+    axes = figure.subplots(1, 1, gridspec_kw=fixed_margins(8, 4.5))
+    for result, label in zip(results, labels):
+        stages = result.series["phase"]
+        start = result.time[np.argmax(stages == "4")] if np.any(stages == "4") else 0.0
+        _line(axes, (result.time - start) * 1e3, result.series["coupling_2_torque"], label=plain_text(label))
+    axes.set_xlabel("time from the guide-ring contact [ms]")
+    axes.set_ylabel("coupling 2 torque [N m]")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=8)
+    if path is not None:
+        save_figure(figure, path, DPI)
+    return figure
+
+
+def plot_minimum_speed(points, criterion, path=None):
+    """Engaged (circles) and not engaged (crosses) runs over spring rate and speed difference, with eqs. 1-3.
+
+    Parameters
+    ----------
+    points : sequence of (spring_rate [N/m], speed_difference [rpm], engaged)
+    criterion : sequence of (spring_rate [N/m], ideal minimum speed [rpm])
+        The energy criterion's curve.
+    """
+    figure = new_figure(figsize=(7, 4.5))
+    axes = figure.subplots(1, 1, gridspec_kw=fixed_margins(7, 4.5))
+    rates, speeds, engaged = (np.asarray(column) for column in zip(*points))
+    engaged = engaged.astype(bool)
+    axes.plot(rates[engaged], speeds[engaged], "o", mfc="none", label="engaged")
+    axes.plot(rates[~engaged], speeds[~engaged], "x", label="not engaged")
+    axes.plot(*zip(*criterion), "-", color="0.3", label="energy criterion (eqs. 1-3)")
+    axes.set_xlabel("spring rate k_s1 [N/m]")
+    axes.set_ylabel("speed difference [rpm]")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=8)
+    if path is not None:
+        save_figure(figure, path, DPI)
+    return figure

@@ -1,0 +1,153 @@
+"""Whole gear changes on the three-groove barrel cam (kind gear_change): refusals, reproduction, balance, timeline."""
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exu_synchro.cases import load_case
+from exu_synchro.cli import main
+from exu_synchro.gear_change import run_gear_change
+from exu_synchro.gear_change.result import TORQUE_GAP_PARTS
+from exu_synchro.simulation import simulate
+
+CASES = Path(__file__).resolve().parents[3] / "cases"
+SIX_SPEED = CASES / "drum_six_speed_cycloidal.toml"
+UPSHIFT = CASES / "drum_2to3_cycloidal.toml"
+DOWNSHIFT = CASES / "drum_3to2_cycloidal.toml"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field", "angle"),
+    [
+        # groove 3-4 rises into third from 100 deg while groove 1-2 still returns from second (78-105 deg)
+        (
+            '["dwell 109 deg", "rise 27 deg to 3"',
+            '["dwell 100 deg", "rise 27 deg to 3"',
+            "drum.grooves.1.segments.1",
+            "100.00",
+        ),
+        ("gear_angles_deg = [5.0, 73.0,", "gear_angles_deg = [5.0, 60.0,", "drum.gear_angles_deg.1", "60.00"),
+    ],
+)
+def test_a_bad_drum_exits_2_naming_the_groove_and_the_cam_angle(tmp_path, capsys, old, new, field, angle):
+    text = SIX_SPEED.read_text()
+    assert old in text
+    text = text.replace(old, new)
+    if field.startswith("drum.grooves"):  # keep the groove's span: the last dwell takes the 9 deg back
+        text = text.replace('"dwell 109 deg"]', '"dwell 118 deg"]')
+    bad = tmp_path / "bad_drum.toml"
+    bad.write_text(text)
+    assert main(["run", str(bad), "--out", str(tmp_path / "out")]) == 2
+    message = capsys.readouterr().err
+    assert f"bad_drum.toml: {field}: " in message and f"at cam angle {angle} deg" in message
+    assert not (tmp_path / "out").exists()
+
+
+def engagement_only(path, **changes):
+    """The case with the clutch already open and straight dog teeth: the engagement stands alone."""
+    return load_case(path).updated({"clutch.opening_time_ms": 0.0, "back_taper.angle_deg": 0.0, **changes})
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "today"), [(2, 3, "robotized_2to3_cycloidal"), (1, 2, "robotized_1to2_cycloidal")]
+)
+def test_the_engagement_of_a_whole_change_reproduces_todays_engagement_stroke(old, new, today):
+    """2->3 hands over to a new groove (its pin starts at rest); 1->2 continues the same sleeve (state handed over).
+
+    Today's stroke is the shipped gearshift case with the drum's rise and cam speed. Tolerances: times 0.5 %,
+    peak pin force 2 % (the issue's acceptance); measured 2->3: equal to round-off, 1->2: see the report.
+    """
+    speed = 50.0 if old == 2 else 15.0  # the vehicle speeds of the shipped gearshift cases
+    case = engagement_only(UPSHIFT, sequence=[old, new], **{"gearbox.vehicle_speeds_kmh": [speed]})
+    engagement = run_gear_change(case).changes[0].engagement.metrics
+    reference_case = load_case(CASES / f"{today}.toml").updated(
+        {"cam.rise_angle_deg": 27.0, "cam.speed_rpm": case.drum.speed_rpm}
+    )
+    reference = simulate(reference_case).metrics
+    for key in ("synchronization_time", "shift_time"):
+        assert engagement[key] == pytest.approx(reference[key], rel=5e-3), key
+    assert engagement["peak_pin_force"] == pytest.approx(reference["peak_pin_force"], rel=2e-2)
+
+
+def test_an_upshift_with_a_groove_hand_over_runs_through_its_timeline(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", str(UPSHIFT), "--out", str(out)]) == 0
+    assert {p.name for p in out.iterdir()} == {"summary.json", "changes.csv", "drum.png", "timeline.png"}
+    change = json.loads((out / "summary.json").read_text())["changes"][0]
+    times = change["timeline_ms"]
+    order = ["clutch_command", "old_groove_rises", "sleeve_released", "out_of_gear", "neutral", "new_groove_rises"]
+    order += ["ring_contact", "synchronized", "in_gear", "clutch_closed"]
+    assert all(times[a] < times[b] for a, b in zip(order[:-1], order[1:])), times
+    assert sum(change["torque_gap_parts_ms"].values()) == pytest.approx(change["torque_gap"] * 1e3, rel=1e-12)
+    assert list(change["torque_gap_parts_ms"]) == list(TORQUE_GAP_PARTS)
+    assert change["pull_out_force"] == pytest.approx(change["pull_out_force_closed_form"], rel=1e-2)
+    assert change["energy_balance_error"] < 1e-3
+    # the old sleeve (1-2) leaves on its minus flank side... both grooves report both flanks
+    assert set(change["grooves"]) == {"1-2", "3-4"}
+    assert all(set(groove["flanks"]) == {"plus", "minus"} for groove in change["grooves"].values())
+    assert "2->3: torque gap" in capsys.readouterr().out
+
+
+def test_a_downshift_turns_the_cam_backwards_and_closes_its_energy_balance():
+    result = run_gear_change(load_case(DOWNSHIFT))
+    change = result.changes[0]
+    assert change.out.drum_stroke.direction == 1.0 and change.into.drum_stroke.direction == 1.0  # 3 at -x, 2 at +x
+    assert change.out.drum_stroke.start > change.into.drum_stroke.start  # the cam turns backwards
+    assert np.isclose(change.out.sleeve_position()[0], -9e-3) and change.into.sleeve_position()[-1] > 6e-3
+    assert change.energy_balance_error < 1e-3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("path", "rattle_peak_checked"), [(UPSHIFT, True), (CASES / "drum_2to3_constant_speed.toml", False)]
+)
+def test_radau5_and_the_fast_path_agree_on_a_whole_change(path, rattle_peak_checked):
+    """Timeline 0.5 %, peak forces 2 % (the issue's acceptance).
+
+    Measured, cycloidal: timeline within 2e-5, every peak within 2e-5. Constant speed (engaging stroke at the
+    case's 0.0125 ms): timeline within 5e-5, pull-out force 2e-13, engaging peak pin force and cam torque 3e-5;
+    its disengaging peak pin force is a strike of the pin rattling in the groove backlash just after the
+    pull-out (Exudyn 275 N at 0.01 ms, 262 N at 0.0025 ms; RADAU5 223 N, the release force): not converged in
+    the step, so it is left out there (docs/barrel_cam.md, section 4).
+    """
+    case = load_case(path)
+    fast, reference = (run_gear_change(case, integrator).changes[0].metrics for integrator in ("exudyn", "radau"))
+    for key, value in reference["timeline_ms"].items():
+        assert fast["timeline_ms"][key] == pytest.approx(value, rel=5e-3, abs=1e-9), key
+    keys = ["pull_out_force", "peak_pin_force_in", "peak_cam_torque"] + ["peak_pin_force_out"] * rattle_peak_checked
+    for key in keys:
+        assert fast[key] == pytest.approx(reference[key], rel=2e-2), key
+    assert reference["energy_balance_error"] < 1e-3
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 16's performance target is not met: the disengaging strokes run at 0.01 ms (the unloaded pin "
+    "rattles in its backlash in neutral), 12925 steps each against ~2000 of an engagement; measured 10.5x in CPU "
+    "time (docs/barrel_cam.md, section 4)",
+)
+def test_the_six_speed_run_costs_less_than_five_times_five_engagement_strokes():
+    """CPU time (the machine is shared: wall time measures the other jobs too); BLAS runs on one thread."""
+    case = load_case(SIX_SPEED)
+    started = time.process_time()
+    result = run_gear_change(case)
+    whole_run = time.process_time() - started
+    assert [c.label for c in result.changes] == ["1->2", "2->3", "3->4", "4->5", "5->6"]
+    assert all(c.energy_balance_error < 1e-3 for c in result.changes)
+    started = time.process_time()
+    for change in result.changes:
+        simulate(change.into.case)
+    strokes = time.process_time() - started
+    assert whole_run < 5.0 * strokes, (whole_run, strokes)
+
+
+def test_a_sleeve_the_fork_cannot_pull_out_fails_the_run_with_the_reason(tmp_path, capsys):
+    """300 N m and a clutch that does not open: exit 1 naming the change, the stroke and the cause."""
+    overrides = ["--set", "clutch.engine_torque_Nm=300", "--set", "clutch.opening_time_ms=1000"]
+    assert main(["run", str(UPSHIFT), "--out", str(tmp_path / "out"), *overrides]) == 1
+    message = capsys.readouterr().err
+    assert "2->3 out of gear 2: held" in message and "still in gear" in message
