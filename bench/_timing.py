@@ -9,22 +9,25 @@ from exu_synchro.simulation import exudyn_settings
 from exu_synchro.solvers.exudyn_adapter import ExudynSystem
 
 
-def _wall(function):
-    start = time.perf_counter()
+def _elapsed(function, clock):
+    start = clock()
     function()
-    return time.perf_counter() - start
+    return clock() - start
 
 
-def best_of(repeat, *functions):
-    """Best and median wall time [s] of each function, over ``repeat`` rounds that call them in turn.
+def best_of(repeat, *functions, clock=time.perf_counter):
+    """Best and median time [s] of each function, over ``repeat`` rounds that call them in turn.
 
     Calling them in turn exposes every function to the same machine load, so
-    their ratios hold even while other work shares the cores.
+    their ratios hold even while other work shares the cores. ``clock`` is the
+    wall clock by default; ``time.process_time`` (this process's CPU time)
+    keeps the ratios of single-threaded runs when other jobs load the machine
+    unevenly from one run to the next.
     """
     times = [[] for _ in functions]
     for _ in range(repeat):
         for function, record in zip(functions, times):
-            record.append(_wall(function))
+            record.append(_elapsed(function, clock))
     return [(min(record), statistics.median(record)) for record in times]
 
 

@@ -12,26 +12,22 @@
   expression, and one ``CoordinateSpringDamperExt`` with limit stops at ``-/+ backlash/2`` per contact (its data
   node holds the contact state, which Exudyn updates after each Newton solve and iterates on when it changed). So
   the flank law and the groove motion run in C++: no Python is called per step for them,
-- per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its
-  coordinates (a ``NodePoint``, tied to them by ``CoordinateConstraint`` objects)
-  and a ``CartesianSpringDamper`` on the copy whose spring force is the law
-  compiled to an Exudyn symbolic expression (Exudyn's symbolic vectors longer
-  than six entries abort, so a law of the 40-coordinate body cannot be
-  compiled on the body itself), active in the force's phases.
+- per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its coordinates (a ``NodePoint``, tied
+  to them by ``CoordinateConstraint`` objects) and a ``CartesianSpringDamper`` on the copy whose spring force is the
+  law compiled to an Exudyn symbolic expression (Exudyn's symbolic vectors longer than six entries abort, so a law of
+  the 40-coordinate body cannot be compiled on the body itself), active in the force's phases.
 
 The Python force callback is attached only while the current phase has applied forces (``Phase.force`` not
 ``None``). Exudyn's notes printed on import are kept out of the user's output (a setting that changes a run is
-passed on as a warning), and no window is ever opened.
-
-Exudyn's own ``SolveDynamic`` cannot stop at an event, so the adapter exposes single steps of its implicit
-generalized-alpha solver (``MainSolverImplicitSecondOrder``) plus save/restore of the full state; the event location
-itself lives in :mod:`exu_synchro.solvers.exudyn_loop`.
+passed on as a warning), and no window is ever opened. Exudyn's own ``SolveDynamic`` cannot stop at an event, so
+the adapter exposes single steps of its implicit generalized-alpha solver (``MainSolverImplicitSecondOrder``) plus
+save/restore of the full state; the event location lives in :mod:`exu_synchro.solvers.exudyn_loop`.
 
 Measured pitfalls of Exudyn 1.13 (docs/gearshift.md, docs/synchronizer.md): the time handed to the solver for a step
 is its end time, so rheonomic offsets are set for ``t + h`` before the step; the Jacobian is refreshed at every
 constraint switch (``solverSignalJacobianUpdate``) because modified Newton would otherwise converge to a wrong
-solution. Exudyn's consistent initial accelerations leave out the prescribed acceleration of a rheonomic
-constraint; the guide coordinates get theirs written in.
+solution. Exudyn's consistent initial accelerations leave out the prescribed accelerations of rheonomic constraints
+and guides: they are written in (tests/exu_synchro/solvers/test_switch_restarts.py).
 """
 
 from __future__ import annotations
@@ -49,6 +45,7 @@ import numpy as np
 from ..models.phases import StepState, hold
 from .history import SimulationError
 from .settings import SolverSettings
+from .switching import project_velocities
 
 _import_notes = io.StringIO()
 with contextlib.redirect_stdout(_import_notes):
@@ -115,12 +112,8 @@ def _simulation_settings(settings: SolverSettings, end_time: float, steps: int, 
 
 
 class _Snapshot(NamedTuple):
-    """A saved solver state.
-
-    Exudyn's system state (coordinates, velocities, multipliers, data such as
-    contact states), the accelerations, the time and whether the next step
-    restarts the recursion.
-    """
+    """A saved solver state: Exudyn's system state (coordinates, velocities, multipliers, data such as contact
+    states), the accelerations, the time and whether the next step restarts the recursion."""
 
     state: list
     accelerations: np.ndarray
@@ -136,9 +129,8 @@ class ExudynSystem:
     model : PhaseModel
     settings : SolverSettings
     with_user_function : bool
-        ``False`` builds the same system without the Python force callback
-        (the bare baseline of the benchmarks); the guide contacts are C++
-        items and stay.
+        ``False`` builds the same system without the Python force callback (the bare baseline of the
+        benchmarks); the guide contacts are C++ items and stay.
     """
 
     def __init__(self, model, settings: SolverSettings, with_user_function: bool = True):
@@ -352,8 +344,7 @@ class ExudynSystem:
     def activate(self, phase: str, t: float, activation_values: dict[str, float]):
         """Switch to ``phase``: its constraints become active with the given activation values.
 
-        Constraints that stay active keep their activation time and value so
-        that a prescribed motion continues without a jump.
+        Constraints that stay active keep their activation time and value (a prescribed motion goes on).
         """
         wanted = self.model.phases[phase].constraints
         for name, obj in self._constraint_objects.items():
@@ -413,11 +404,9 @@ class ExudynSystem:
     def generalized_forces(self) -> np.ndarray:
         """``Q - K q - D q'`` as Exudyn computes it at the current state, for the model's coordinates.
 
-        ``Q`` holds the current phase's Python forces, the compiled guide
-        contacts and the active compiled forces (which act on their massless
-        copies: the constraints hand them on to the coordinates, so they are
-        read there): comparing it with :meth:`PhaseModel.applied_force`
-        checks the realisation.
+        ``Q`` holds the current phase's Python forces, the compiled guide contacts and the active compiled
+        forces (which act on their massless copies: the constraints hand them on to the coordinates, so they
+        are read there): comparing it with :meth:`PhaseModel.applied_force` checks the realisation.
         """
         self._solver.ComputeODE2RHS(self.mbs)
         residual = np.array(self._solver.GetSystemResidual())
@@ -437,13 +426,10 @@ class ExudynSystem:
         return _Snapshot(data.GetSystemState(), data.GetODE2Coordinates_tt(), data.GetTime(), self._mode == "restart")
 
     def save_state(self, t: float, phase: str):
-        """Snapshot of the state reached at ``t`` and the model state it holds (sharing the arrays).
-
-        The per-step call of the observer: one read of Exudyn's state serves both.
-        """
-        data = self.mbs.systemData
+        """Snapshot of the state reached at ``t`` and the model state it holds (one read of Exudyn's state serves
+        both: the per-step call of the observer)."""
+        data, n = self.mbs.systemData, self.model.size
         state = data.GetSystemState()
-        n = self.model.size
         return (
             _Snapshot(state, data.GetODE2Coordinates_tt(), t, self._mode == "restart"),
             StepState(t, state[0][:n], state[1][:n], self._multipliers(state[3]), phase),
@@ -463,9 +449,7 @@ class ExudynSystem:
         data = self.mbs.systemData
         full = data.GetODE2Coordinates_t()
         full[: self.model.size] = velocities
-        # the copies of compiled forces move with their coordinates
-        for _, compiled, indices in self._compiled:
-            full[indices] = velocities[list(compiled.coordinates)]
+        self._move_copies(full)
         for configuration in (exu.ConfigurationType.Current, exu.ConfigurationType.Initial):
             data.SetODE2Coordinates_t(full, configuration)
         self.restart()
@@ -473,8 +457,7 @@ class ExudynSystem:
     def restart(self):
         """Forget the acceleration history: the next step starts from consistent accelerations.
 
-        Needed after every switch, because forces and constraints change there and
-        the generalized-alpha recursion would otherwise carry the old accelerations.
+        Needed after every switch: forces and constraints change there, the recursion would carry old ones.
         """
         self._mode = "restart"
         self.mbs.solverSignalJacobianUpdate = True
@@ -483,11 +466,10 @@ class ExudynSystem:
     def _initialize_at(self, t: float, end_time: float, steps: int):
         """Re-initialise the solver at ``t`` for ``steps`` steps up to ``end_time``.
 
-        The generalized-alpha recursion restarts from accelerations consistent
-        with the state (the step size usually changes here); after a restore the
-        saved accelerations are kept as the state's, after a switch ("restart")
-        the consistent ones are. The guides' prescribed accelerations, which
-        Exudyn's consistent accelerations leave out, are written in first.
+        The generalized-alpha recursion restarts from accelerations consistent with the state (the step size
+        usually changes here); after a restore the saved accelerations are kept as the state's, after a switch
+        ("restart") the consistent ones are, with what Exudyn's leave out written in
+        (:meth:`_write_prescribed_accelerations`).
         """
         data = self.mbs.systemData
         integration = self._simulation.timeIntegration
@@ -498,20 +480,42 @@ class ExudynSystem:
         self.set_offsets(t)
         integration.generalizedAlpha.computeInitialAccelerations = True
         self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
-        if self._guides:
-            consistent = data.GetODE2Coordinates_tt()
-            for index, motion in self._guides:
-                consistent[index] = motion(t)[2]
+        consistent = data.GetODE2Coordinates_tt()
+        prescribed = self._write_prescribed_accelerations(t, consistent)
+        if prescribed:
             if self._mode == "restart":
                 accelerations = consistent
             # without computing accelerations Exudyn starts the recursion from the state's ones
             integration.generalizedAlpha.computeInitialAccelerations = False
             data.SetODE2Coordinates_tt(consistent, exu.ConfigurationType.Initial)
             self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
-        if self._mode != "restart" or self._guides:
+        if self._mode != "restart" or prescribed:
             data.SetODE2Coordinates_tt(accelerations)
         self._mode = "reinit"
         self._step_start = t
+
+    def _write_prescribed_accelerations(self, t: float, accelerations: np.ndarray) -> bool:
+        """Write into ``accelerations`` what Exudyn's consistent ones leave out; whether there was any.
+
+        The guides get their motion's acceleration; with accelerating constraint targets ``y''`` the model's part
+        is moved along ``M^-1 G^T`` onto ``G a = y''`` (:func:`project_velocities`), so that ``M a = Q + G^T
+        lambda`` holds with the entry multipliers, and the copies of compiled forces follow their coordinates.
+        """
+        for index, motion in self._guides:
+            accelerations[index] = motion(t)[2]
+        targets = self.constraint_targets(t) if self._rheonomic else {}
+        prescribed = np.array([target[2] for target in targets.values()], dtype=float)
+        if not np.any(prescribed):
+            return bool(self._guides)
+        n, rows = self.model.size, self.model.constraint_matrix(tuple(targets))
+        accelerations[:n] = project_velocities(self.model.mass_matrix, rows, prescribed, accelerations[:n])
+        self._move_copies(accelerations)
+        return True
+
+    def _move_copies(self, full: np.ndarray):
+        """The copies of compiled forces move with their coordinates: copy theirs in ``full`` (all ODE2 entries)."""
+        for _, compiled, indices in self._compiled:
+            full[indices] = full[list(compiled.coordinates)]
 
     def _pre_step(self, mbs, t_end):
         # Exudyn calls this before every step with the step's END time; the
@@ -526,9 +530,8 @@ class ExudynSystem:
     def step(self, t: float, h: float) -> bool:
         """One generalized-alpha step from ``t`` to ``t + h``; ``False`` if Newton failed.
 
-        A failed modified-Newton step is retried once with full Newton from the
-        same start: contact forces that switch inside the iteration (a pin
-        rattling in the groove backlash) defeat a reused Jacobian.
+        A failed modified-Newton step is retried once with full Newton from the same start: contact forces
+        that switch inside the iteration (a pin rattling in the groove backlash) defeat a reused Jacobian.
         """
         start = self.save()
         converged = self._single_step(t, h)
@@ -567,11 +570,9 @@ class ExudynSystem:
     def run(self, t: float, end_time: float, observer) -> bool:
         """Step at the standard size from ``t`` towards ``end_time`` inside Exudyn's own loop.
 
-        ``observer(t_state)`` is called once per step with the time of the
-        state now readable (the first call sees the start state); returning
-        ``False`` stops the loop. Exudyn computes one more step after the stop,
-        so the system is then one step beyond the observed state. Returns
-        ``False`` if Newton failed.
+        ``observer(t_state)`` is called once per step with the time of the state now readable (the first call
+        sees the start state); returning ``False`` stops the loop. Exudyn computes one more step after the
+        stop, so the system is then one step beyond the observed state. Returns ``False`` if Newton failed.
         """
         steps = max(1, int(math.ceil((end_time - t) / self.settings.step_size - 1e-9)))
         self._initialize_at(t, t + steps * self.settings.step_size, steps)
@@ -588,9 +589,8 @@ class ExudynSystem:
     def solve_steps_bare(self, end_time: float) -> int:
         """Run Exudyn's own ``SolveDynamic`` over ``end_time`` at the step size (benchmark baseline).
 
-        A step that fails (Newton, or guide contacts that do not settle) is
-        halved by Exudyn's own adaptive step, as the integrator would halve it.
-        Returns the number of steps taken.
+        A step that fails (Newton, or guide contacts that do not settle) is halved by Exudyn's own adaptive
+        step, as the integrator would halve it. Returns the number of steps taken.
         """
         steps = max(1, int(round(end_time / self.settings.step_size)))
         simulation = _simulation_settings(self.settings, end_time, steps, bool(self.model.contacts))

@@ -5,17 +5,25 @@ each phase: the active linear constraints ``G q = y(t)`` are eliminated with
 ``q = G^+ y(t) + N z`` (``N`` an orthonormal null-space basis of ``G``),
 ``N^T M N z'' = N^T (Q - M G^+ y'')``; ``solve_ivp`` events locate the
 switches. Error-controlled, so it is the reference for the fast path.
+
+Its Jacobian is dense: the reduced mass's inverse couples every pin DOF
+with every other, and so does Radau's Newton matrix. A sparse ``jac`` would
+make scipy factor it with SuperLU (measured on a dense 78 x 78 matrix:
+175/300 us real/complex against LAPACK's 90/180 us, once per step size). The
+constraint forces a state carries are computed when first read (most event
+functions never read them).
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import null_space
 
-from ..models.phases import PhaseModel, StepState
+from ..models.phases import PhaseModel, StepState, hold
 from .history import IntegratorStats, RawHistory, Recorder, SimulationError
 from .progress import Progress, throttled
 from .switching import call_entry_hook, check_finite, count_switch, fire, fired_at_entry, project_velocities
@@ -24,7 +32,17 @@ __all__ = ["integrate_radau"]
 
 
 class _ReducedPhase:
-    """The ODE of one phase with its active constraints eliminated (``q = G^+ y(t) + N z``)."""
+    """The ODE of one phase with its active constraints eliminated (``q = G^+ y(t) + N z``).
+
+    Everything constant over the phase is computed once: the bases, the
+    reduced mass's inverse, and for held targets (``y`` constant, ``y' =
+    y'' = 0``) the particular solution ``G^+ y``; a right-hand side then costs
+    the model's applied force and four small products. A phase without a free
+    coordinate (every coordinate constrained: the motion is the target's)
+    integrates one dummy coordinate of zero rate, so that scipy steps through
+    it and locates its events like any other (``solve_ivp`` jumps over an
+    empty state to the end of the span in one step).
+    """
 
     def __init__(self, model: PhaseModel, phase: str, activations: dict[str, tuple]):
         self.model = model
@@ -40,10 +58,15 @@ class _ReducedPhase:
             self.pseudo_inverse = np.zeros((model.size, 0))
             self.basis = np.eye(model.size)
         self.free = self.basis.shape[1]
+        #: length of the integrated state: (z, z'), or the dummy coordinate
+        self.size = max(2 * self.free, 1)
         self.reduced_mass = self.basis.T @ model.mass_matrix @ self.basis
         # constant per phase: factor once (the RHS is evaluated thousands of times)
         self._inverse_reduced_mass_nt = np.linalg.solve(self.reduced_mass, self.basis.T)
         self._multiplier_map = np.linalg.pinv(rows.T) if rows.shape[0] else np.zeros((0, model.size))
+        self._held_offsets = None
+        if all(model.constraints[name].target is hold for name in self.names):
+            self._held_offsets = self._offsets(0.0)
         self._last = None
 
     def targets(self, t: float) -> np.ndarray:
@@ -52,55 +75,89 @@ class _ReducedPhase:
         values = [self.model.constraints[name].target(t, *self.activations[name]) for name in self.names]
         return np.array(values, dtype=float).reshape(len(self.names), 3)
 
+    def _offsets(self, t: float):
+        """``(G^+ y, G^+ y', G^+ y'', M G^+ y'')`` at ``t``: the constrained part of the motion."""
+        if self._held_offsets is not None:
+            return self._held_offsets
+        # one product per column, as the ODE was first written: the same rounding as the recorded references
+        values, rates, accelerations = (self.pseudo_inverse @ column for column in self.targets(t).T)
+        return values, rates, accelerations, self.model.mass_matrix @ accelerations
+
     def reduce(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        target = self.targets(t)
-        return np.concatenate(
-            [
-                self.basis.T @ (q - self.pseudo_inverse @ target[:, 0]),
-                self.basis.T @ (v - self.pseudo_inverse @ target[:, 1]),
-            ]
-        )
+        if not self.free:
+            return np.zeros(1)
+        offset_q, offset_v, _, _ = self._offsets(t)
+        return np.concatenate([self.basis.T @ (q - offset_q), self.basis.T @ (v - offset_v)])
 
-    def _accelerations(self, t: float, y: np.ndarray):
-        model = self.model
-        target = self.targets(t)
-        q = self.pseudo_inverse @ target[:, 0] + self.basis @ y[: self.free]
-        v = self.pseudo_inverse @ target[:, 1] + self.basis @ y[self.free :]
-        force = model.applied_force(self.phase, t, q, v)
-        z_acc = self._inverse_reduced_mass_nt @ (force - model.mass_matrix @ (self.pseudo_inverse @ target[:, 2]))
-        return q, v, force, target, z_acc
+    def _positions_velocities(self, t: float, y: np.ndarray):
+        offset_q, offset_v, offset_a, inertia = self._offsets(t)
+        free = self.free
+        return self.basis @ y[:free] + offset_q, self.basis @ y[free : 2 * free] + offset_v, offset_a, inertia
 
-    def state(self, t: float, y: np.ndarray):
-        """Full state (with the constraint forces) and reduced accelerations at ``y``."""
+    def _accelerations(self, t: float, y: np.ndarray) -> np.ndarray:
+        q, v, _, inertia = self._positions_velocities(t, y)
+        return self._inverse_reduced_mass_nt @ (self.model.applied_force(self.phase, t, q, v) - inertia)
+
+    def state(self, t: float, y: np.ndarray) -> StepState:
+        """Full state at ``y``; its constraint forces are computed when first read (:class:`_Multipliers`)."""
         # every event function of a step asks for the same point: compute it once
         if self._last is not None and self._last[0] == t and np.array_equal(self._last[1], y):
             return self._last[2]
-        result = self._state(t, y)
-        self._last = (t, np.array(y), result)
-        return result
+        q, v, _, _ = self._positions_velocities(t, y)
+        state = StepState(t, q, v, _Multipliers(self, t, q, v) if self.names else {}, self.phase)
+        self._last = (t, np.array(y), state)
+        return state
 
-    def _state(self, t: float, y: np.ndarray):
-        q, v, force, target, z_acc = self._accelerations(t, y)
-        multipliers = {}
-        if self.names:
-            acceleration = self.pseudo_inverse @ target[:, 2] + self.basis @ z_acc
-            forces = self._multiplier_map @ (self.model.mass_matrix @ acceleration - force)
-            multipliers = dict(zip(self.names, forces.tolist()))
-        return StepState(t, q, v, multipliers, self.phase), z_acc
+    def multipliers(self, t: float, q: np.ndarray, v: np.ndarray) -> dict[str, float]:
+        """Constraint forces ``lambda = G^+T (M a - Q)`` at a full state of the phase."""
+        _, _, offset_a, inertia = self._offsets(t)
+        force = self.model.applied_force(self.phase, t, q, v)
+        acceleration = offset_a + self.basis @ (self._inverse_reduced_mass_nt @ (force - inertia))
+        forces = self._multiplier_map @ (self.model.mass_matrix @ acceleration - force)
+        return dict(zip(self.names, forces.tolist()))
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        return np.concatenate([y[self.free :], self._accelerations(t, y)[4]])
+        if not self.free:
+            return np.zeros(1)
+        rate = np.empty(self.size)
+        rate[: self.free] = y[self.free :]
+        rate[self.free :] = self._accelerations(t, y)
+        return rate
 
     def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
         """Analytic Jacobian of :meth:`rhs` from the phase's force derivatives."""
+        free = self.free
+        jacobian = np.zeros((self.size, self.size))
+        if not free:
+            return jacobian
         model = self.model
-        target = self.targets(t)
-        q = self.pseudo_inverse @ target[:, 0] + self.basis @ y[: self.free]
-        v = self.pseudo_inverse @ target[:, 1] + self.basis @ y[self.free :]
+        q, v, _, _ = self._positions_velocities(t, y)
         d_q, d_v = model.force_jacobian(self.phase, t, q, v)
-        stiffness = self._inverse_reduced_mass_nt @ (d_q - model.stiffness_matrix) @ self.basis
-        damping = self._inverse_reduced_mass_nt @ (d_v - model.damping_matrix) @ self.basis
-        return np.block([[np.zeros((self.free, self.free)), np.eye(self.free)], [stiffness, damping]])
+        jacobian[:free, free:] = np.eye(free)
+        jacobian[free:, :free] = self._inverse_reduced_mass_nt @ (d_q - model.stiffness_matrix) @ self.basis
+        jacobian[free:, free:] = self._inverse_reduced_mass_nt @ (d_v - model.damping_matrix) @ self.basis
+        return jacobian
+
+
+class _Multipliers(Mapping):
+    """The constraint forces of a state, computed on first read: most event functions never read them."""
+
+    def __init__(self, reduced: _ReducedPhase, t: float, q: np.ndarray, v: np.ndarray):
+        self._reduced, self._point, self._forces = reduced, (t, q, v), None
+
+    def _values(self) -> dict[str, float]:
+        if self._forces is None:
+            self._forces = self._reduced.multipliers(*self._point)
+        return self._forces
+
+    def __getitem__(self, name: str) -> float:
+        return self._values()[name]
+
+    def __iter__(self):
+        return iter(self._reduced.names)
+
+    def __len__(self) -> int:
+        return len(self._reduced.names)
 
 
 def _past_the_crossing(event_function, dense_output, t_root: float, y_root: np.ndarray):
@@ -192,7 +249,7 @@ def integrate_radau(
         recorder.impulse(t, phase, v, v_after)
         v = v_after
         recorder.begin_phase(phase, t)
-        state, _ = reduced.state(t, reduced.reduce(t, q, v))
+        state = reduced.state(t, reduced.reduce(t, q, v))
         recorder.add(state, integrate_power=False)
         event = fired_at_entry(model, state)
         if event is None:
@@ -202,15 +259,14 @@ def integrate_radau(
             for ev in events:
 
                 def g(time_now, y, ev=ev, reduced=reduced):
-                    return ev.function(reduced.state(time_now, y)[0])
+                    return ev.function(reduced.state(time_now, y))
 
                 g.terminal = True
                 g.direction = 1.0
                 event_functions.append(g)
             jacobian = reduced.jacobian if model.has_jacobians(phase) else None
-            tolerances = np.concatenate(
-                [np.full(reduced.free, atol), np.full(reduced.free, atol if velocity_atol is None else velocity_atol)]
-            )
+            tolerances = np.full(reduced.size, atol)
+            tolerances[reduced.free : 2 * reduced.free] = atol if velocity_atol is None else velocity_atol
             try:
                 solution = solve_ivp(
                     reduced.rhs,
@@ -241,7 +297,7 @@ def integrate_radau(
                 # the steps between the phase's start and its end (both recorded on their own)
                 sample_times = np.union1d(sample_times, solution.t[1:-1])
             for t_sample in sample_times:
-                sample, _ = reduced.state(t_sample, solution.sol(t_sample))
+                sample = reduced.state(t_sample, solution.sol(t_sample))
                 check_finite(sample)
                 recorder.add(sample)
             fired = [i for i, times in enumerate(solution.t_events) if times.size]
@@ -254,7 +310,7 @@ def integrate_radau(
                     f"or a blocked mechanism?)",
                 )
             y_root = solution.y_events[fired[0]][0]
-            state, _ = reduced.state(t_end, y_root)
+            state = reduced.state(t_end, y_root)
             recorder.add(state)
             event = events[fired[0]]
             crossing = (event_functions[fired[0]], solution.sol, t_end, y_root)
@@ -269,7 +325,7 @@ def integrate_radau(
         if crossing is not None and phase == state.phase and np.array_equal(v, state.v):
             # re-entered by its own event without a velocity jump: resume where the event has happened
             t, y_resumed = _past_the_crossing(*crossing)
-            resumed, _ = reduced.state(t, y_resumed)
+            resumed = reduced.state(t, y_resumed)
             q, v = resumed.q, resumed.v
         if phase is not None:
             activations = {
