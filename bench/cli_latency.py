@@ -14,11 +14,17 @@ output writing included):
   and the same with ``--no-figures``.
 
 Prints min / median / max wall seconds and the median against the limit;
-quote the median. ``--python`` runs the commands with another interpreter
-(with ``PYTHONPATH`` pointing at another checkout it times that version).
+quote the median. The last column is the median CPU seconds (user + system of the
+command and every process it waited for, the figure process of ``run``
+included): on a machine shared with other jobs the wall times grow with the
+load while the CPU seconds change much less, so compare versions by those
+(and by wall time on an idle machine). ``--python`` runs the commands with
+another interpreter (with ``PYTHONPATH`` pointing at another checkout it times
+that version).
 """
 
 import argparse
+import resource
 import shutil
 import statistics
 import subprocess
@@ -43,13 +49,19 @@ def _bad_case(folder: Path) -> Path:
     return path
 
 
-def _wall(command: list[str], fresh: Path | None) -> tuple[float, int]:
-    """Wall seconds of one run of ``command`` (``fresh`` removed first, outside the timing) and its exit code."""
+def _cpu_of_children() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _wall(command: list[str], fresh: Path | None) -> tuple[float, float, int]:
+    """Wall and CPU seconds of one run of ``command`` (``fresh`` removed first, outside the timing), its exit code."""
     if fresh is not None:
         shutil.rmtree(fresh, ignore_errors=True)
+    cpu = _cpu_of_children()
     start = time.perf_counter()
     finished = subprocess.run(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return time.perf_counter() - start, finished.returncode
+    return time.perf_counter() - start, _cpu_of_children() - cpu, finished.returncode
 
 
 def main(argv=None) -> int:
@@ -70,21 +82,25 @@ def main(argv=None) -> int:
             demo = cli + ["demo", "--out", str(work / "demo"), "--no-progress"]
             commands["demo"] = (demo, work / "demo", 0)
             commands["demo --no-figures"] = (demo + ["--no-figures"], work / "demo", 0)
-        print(f"{'command':<20} {'min s':>7} {'median s':>9} {'max s':>7} {'limit s':>8}  verdict")
+        print(f"{'command':<20} {'min s':>7} {'median s':>9} {'max s':>7} {'limit s':>8}  verdict  {'cpu s':>6}")
         failed = False
         for name, (command, fresh, expected) in commands.items():
             _wall(command, fresh)  # warm-up: file caches, matplotlib's font cache
-            walls = []
+            walls, cpus = [], []
             for _ in range(arguments.repeat):
-                wall, code = _wall(command, fresh)
+                wall, cpu, code = _wall(command, fresh)
                 if code != expected:
                     raise SystemExit(f"{name}: exit status {code}, expected {expected}: {' '.join(command)}")
                 walls.append(wall)
+                cpus.append(cpu)
             median, limit = statistics.median(walls), LIMITS[name]
             verdict = "-" if limit is None else ("within" if median <= limit else "OVER")
             failed |= verdict == "OVER"
             shown = "-" if limit is None else f"{limit:.1f}"
-            print(f"{name:<20} {min(walls):7.2f} {median:9.2f} {max(walls):7.2f} {shown:>8}  {verdict}")
+            print(
+                f"{name:<20} {min(walls):7.2f} {median:9.2f} {max(walls):7.2f} {shown:>8}  {verdict:<7}"
+                f"  {statistics.median(cpus):6.2f}"
+            )
     return 1 if failed else 0
 
 

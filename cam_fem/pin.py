@@ -63,9 +63,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from . import timoshenko
 from .flank_laws import FlankLaw, HertzLineFlankLaw, HertzPointFlankLaw, LinearFlankLaw
@@ -464,10 +462,11 @@ class PinModel:
         kf[self.w_dofs] = self.foundation_stiffness
         rhs = np.asarray(force_vector, dtype=float) + kf * s
         if sparse:
+            import scipy.sparse.linalg as spla  # see _solve_symmetric
+
             A = sp.csc_matrix(self.K) + sp.diags(kf, format="csc")
             return spla.spsolve(A, rhs)
-        A = self.K + np.diag(kf)
-        return sla.solve(A, rhs, assume_a="sym")
+        return _solve_symmetric(self.K + np.diag(kf), rhs)
 
     def static_solution(
         self, force_vector, s: float = 0.0, tol: float = 1e-10, max_iter: int = 50, u0=None
@@ -521,7 +520,7 @@ class PinModel:
             _, _, (dF_dw, _) = self.flank_forces(u, s, with_tangent=True)
             J = self.K.copy()
             J[self.w_dofs, self.w_dofs] += eps - dF_dw
-            du = -sla.solve(J, R, assume_a="sym")
+            du = -_solve_symmetric(J, R)
             step = 1.0
             for _ in range(30):
                 u_try = u + step * du
@@ -535,3 +534,15 @@ class PinModel:
             raise RuntimeError(f"static Newton did not converge: |R| = {rnorm:.3e} N after {it} iterations")
         f_dr, f_re = self.flank_forces(u, s)
         return StaticResult(u=u, drive_loads=f_dr, return_loads=f_re, iterations=it, residual=float(rnorm))
+
+
+def _solve_symmetric(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``matrix^-1 rhs`` for a symmetric ``matrix`` (LAPACK ``sysv``).
+
+    scipy.linalg is imported here, not at the top: it adds about 0.09 s of
+    imports to scipy.sparse's (measured, CPU), and a dynamic run of the pin
+    never solves a static problem.
+    """
+    import scipy.linalg
+
+    return scipy.linalg.solve(matrix, rhs, assume_a="sym")

@@ -233,23 +233,34 @@ def _run(arguments) -> int:
     # a case name is a label, never a path: the default folder is made from it
     out = Path(arguments.out) if arguments.out else Path("out") / safe_folder_name(case.name)
     check_output_folder(out)
-    from .simulation import simulate  # the engine, once the input is known to be good
-    from .solvers import SimulationError
+    from .report.figure_worker import FigureWorker
 
-    progress = _ProgressLine(case.name) if not arguments.no_progress and sys.stderr.isatty() else None
-    try:
-        result = simulate(case, arguments.integrator, progress=progress)
-    except SimulationError as error:
-        if error.result is not None:  # the rows up to the failure and a summary.json marked "failed"
-            written = error.result.save(out, figures=False, parquet=arguments.parquet, command=arguments.command_line)
-            print("wrote the run up to the failure: " + ", ".join(map(str, written.values())), file=sys.stderr)
-        raise
-    finally:
-        if progress is not None:
-            progress.clear()
-    files = result.save(
-        out, figures=not arguments.no_figures, parquet=arguments.parquet, command=arguments.command_line
-    )
+    # a forked process imports matplotlib while this one imports the engine and runs the case, then draws the
+    # result while this one writes the CSV
+    with contextlib.nullcontext() if arguments.no_figures else FigureWorker() as figure_worker:
+        from .simulation import simulate  # the engine, once the input is known to be good
+        from .solvers import SimulationError
+
+        progress = _ProgressLine(case.name) if not arguments.no_progress and sys.stderr.isatty() else None
+        try:
+            result = simulate(case, arguments.integrator, progress=progress)
+        except SimulationError as error:
+            if error.result is not None:  # the rows up to the failure and a summary.json marked "failed"
+                written = error.result.save(
+                    out, figures=False, parquet=arguments.parquet, command=arguments.command_line
+                )
+                print("wrote the run up to the failure: " + ", ".join(map(str, written.values())), file=sys.stderr)
+            raise
+        finally:
+            if progress is not None:
+                progress.clear()
+        files = result.save(
+            out,
+            figures=not arguments.no_figures,
+            parquet=arguments.parquet,
+            command=arguments.command_line,
+            figure_worker=figure_worker,
+        )
     if arguments.animate:
         from .report.animation import write_animation
 

@@ -20,20 +20,14 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .base import CaseError, CaseModel, echo, toml_type, validated
-from .concept_study import ConceptStudy
-from .duty_cycle import DutyCycle
-from .gear_change import GearChangeCase
-from .gearshift import GearshiftCase
-from .harpoon_shift import HarpoonShiftCase
+from .base import CaseError, CaseModel, LazyRegistry, echo, toml_type, validated
 from .limits import MAX_FILE_BYTES
 from .overrides import OverrideError, apply_overrides, merged, without
-from .scenario_set import ScenarioSet
-from .self_energizing import SelfEnergizingCase
-from .study import StudyCase
-from .synchronizer import SynchronizerCase
+
+if TYPE_CHECKING:  # a name for an annotation only: the schemas are imported on first use
+    from .duty_cycle import DutyCycle
 
 __all__ = [
     "SCHEMAS",
@@ -49,18 +43,21 @@ __all__ = [
 #: longest ``extends`` chain, the file itself included: a base, a variant of it and a few more levels
 MAX_EXTENDS_DEPTH = 8
 
-#: case kind -> its schema
-SCHEMAS = {
-    "synchronizer": SynchronizerCase,
-    "harpoon_shift": HarpoonShiftCase,
-    "gearshift": GearshiftCase,
-    "duty_cycle": DutyCycle,
-    "study": StudyCase,
-    "scenario_set": ScenarioSet,
-    "concept_study": ConceptStudy,
-    "gear_change": GearChangeCase,
-    "self_energizing": SelfEnergizingCase,
-}
+#: case kind -> its schema (imported when a case of that kind is first read: :class:`~.base.LazyRegistry`)
+SCHEMAS = LazyRegistry(
+    __package__,
+    {
+        "synchronizer": "synchronizer:SynchronizerCase",
+        "harpoon_shift": "harpoon_shift:HarpoonShiftCase",
+        "gearshift": "gearshift:GearshiftCase",
+        "duty_cycle": "duty_cycle:DutyCycle",
+        "study": "study:StudyCase",
+        "scenario_set": "scenario_set:ScenarioSet",
+        "concept_study": "concept_study:ConceptStudy",
+        "gear_change": "gear_change:GearChangeCase",
+        "self_energizing": "self_energizing:SelfEnergizingCase",
+    },
+)
 
 #: case kind -> {old key: new key}; an old key is refused with the name to use instead
 RENAMED = {

@@ -145,6 +145,9 @@ def run_with_followers(
     """
     from tqdm import tqdm
 
+    # no monitor thread: the bar is updated as runs finish, and a report that draws its figures in
+    # forked processes forks only from a process without other threads (report.figure_worker)
+    tqdm.monitor_interval = 0
     total = len(tasks) + sum(len(group) for group in followers.values())
     outcomes: list[RunOutcome | None] = [None] * len(tasks)
     follower_outcomes: dict[int, list[RunOutcome] | None] = {i: None for i in followers}

@@ -15,6 +15,7 @@ says at the top that the figures were skipped.
 
 from __future__ import annotations
 
+import functools
 from importlib.metadata import version
 from pathlib import Path
 
@@ -24,6 +25,7 @@ from markupsafe import Markup
 from . import comparison_figures as plots
 from . import html_sections as sections
 from . import review_figures
+from .figure_worker import draw_in_parallel
 from .files import atomic_write
 from .html_blocks import STYLE, Folded, ReportFigure, Table
 from .settings import ReportSettings
@@ -102,10 +104,11 @@ def write_report(
 def _draw_figures(comparison, results, labels, colours, out: Path) -> list[ReportFigure]:
     data = comparison.data
     drawn: list[ReportFigure] = []
+    drawings = []  # drawn together at the end, shared out between processes
 
     def save(key: str, title: str, caption: str, draw, *args):
         path = out / f"{key}.png"
-        draw(*args, path=path)
+        drawings.append(functools.partial(draw, *args, path=path))
         drawn.append(ReportFigure(key, path, title, caption))
 
     gearshifts = [result for result in results if result.kind == "gearshift"]
@@ -230,6 +233,7 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             colours,
             basis,
         )
+    draw_in_parallel(drawings)  # one process per core, each takes the next figure
     return drawn
 
 

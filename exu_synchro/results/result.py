@@ -176,16 +176,15 @@ class ShiftResult:
     def to_csv(self, path) -> Path:
         """Write all series to CSV (first column time [s]; unit in each header), atomically."""
         path = Path(path)
-        names = list(self.series)
+        # formatted column by column from Python floats (tolist): a numpy scalar formats several times slower
+        columns = [[f"{t:.9g}" for t in np.asarray(self.time).tolist()]]
+        for values in self.series.values():
+            values = np.asarray(values).tolist()
+            columns.append([value if isinstance(value, str) else f"{value:.9g}" for value in values])
         with atomic_write(path, "w", newline="") as handle:
             writer = csv.writer(handle)
             writer.writerow([csv_header(name, unit) for name, unit in column_units(self).items()])
-            for i, t in enumerate(self.time):
-                row = [f"{t:.9g}"]
-                for name in names:
-                    value = self.series[name][i]
-                    row.append(value if isinstance(value, str) else f"{value:.9g}")
-                writer.writerow(row)
+            writer.writerows(zip(*columns))
         return path
 
     def to_dataframe(self):
@@ -212,7 +211,14 @@ class ShiftResult:
         """Performance diagram of the run (matplotlib figure; saved when ``path`` is given)."""
         return plot_result(self, path)
 
-    def save(self, out_dir, figures: bool = True, parquet: bool = False, command: str | None = None) -> dict[str, Path]:
+    def save(
+        self,
+        out_dir,
+        figures: bool = True,
+        parquet: bool = False,
+        command: str | None = None,
+        figure_worker=None,
+    ) -> dict[str, Path]:
         """Write timeseries.csv, the figures, timeseries.parquet and, last, summary.json into ``out_dir``.
 
         Every file is written atomically and an earlier summary.json is removed
@@ -230,13 +236,19 @@ class ShiftResult:
             The command that made the run, recorded in the provenance
             (default :attr:`command`); the command line passes its own,
             ``--set`` overrides included.
+        figure_worker : FigureWorker, optional
+            Draws the figures (:class:`~exu_synchro.report.figure_worker.FigureWorker`,
+            in a forked process) while this process writes the other files.
         """
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         (out / "summary.json").unlink(missing_ok=True)
+        drawing = figures and self.failure is None
+        if drawing and figure_worker is not None:
+            figure_worker.submit(self, out)
         files = {"timeseries": self.to_csv(out / "timeseries.csv")}
-        if figures and self.failure is None:
-            files.update(save_figures(self, out))
+        if drawing:
+            files.update(figure_worker.wait() if figure_worker is not None else save_figures(self, out))
         else:  # figures of an earlier run would not match these files
             for name in RUN_FIGURES.values():
                 (out / name).unlink(missing_ok=True)

@@ -20,8 +20,6 @@ import time
 from collections.abc import Mapping
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.linalg import null_space
 
 from ..models.phases import PhaseModel, StepState, hold
 from .history import IntegratorStats, RawHistory, Recorder, SimulationError
@@ -53,6 +51,8 @@ class _ReducedPhase:
         self.rows = rows
         if rows.shape[0]:
             self.pseudo_inverse = np.linalg.pinv(rows)
+            from scipy.linalg import null_space  # see integrate_radau
+
             self.basis = null_space(rows)
         else:
             self.pseudo_inverse = np.zeros((model.size, 0))
@@ -227,6 +227,8 @@ def integrate_radau(
     ``progress(t, end_time)`` [s] is called at most ten times a second
     (:mod:`exu_synchro.solvers.progress`) from the accepted steps.
     """
+    from scipy.integrate import solve_ivp  # here, not at the top: an Exudyn run needs no scipy.integrate
+
     tick = throttled(progress, model.end_time)
     start = time.perf_counter()
     recorder = Recorder(model, "radau")

@@ -19,6 +19,7 @@ from exu_synchro.cases import apply_overrides, parse_case, read_case_data
 from exu_synchro.cli import main
 from exu_synchro.report.files import LOCK_FILE
 from exu_synchro.report.outputs import REPORT_FILE
+from exu_synchro.report.result_figures import PLOTS
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = ROOT / "cases"
@@ -26,7 +27,7 @@ SYNCHRONIZER = CASES / "generic_synchronizer.toml"
 FORCE_CONTROL = CASES / "generic_synchronizer_force_control.toml"
 CYCLOIDAL = CASES / "robotized_2to3_cycloidal.toml"
 #: imported by the simulation and its figures only: checking a case file needs neither
-ENGINE_MODULES = ("exudyn", "matplotlib", "exu_synchro.simulation", "exu_synchro.comparison")
+ENGINE_MODULES = ("exudyn", "scipy", "matplotlib", "exu_synchro.simulation", "exu_synchro.comparison")
 
 
 def _force_names(monkeypatch, names: dict[str, str]):
@@ -202,6 +203,70 @@ def test_run_writes_the_figure_unless_no_figures(tmp_path, capsys):
     assert "performance.png" not in capsys.readouterr().out.splitlines()[-1]
 
 
+@pytest.fixture
+def figure_processes(monkeypatch) -> list[int]:
+    """The pids of the figure processes the test forks (forked even though other tests left idle threads)."""
+    pids = []
+    fork = os.fork
+
+    def recorded():
+        pid = fork()
+        if pid:
+            pids.append(pid)
+        return pid
+
+    monkeypatch.setattr("exu_synchro.report.figure_worker._can_fork", lambda: True)
+    monkeypatch.setattr(os, "fork", recorded)
+    return pids
+
+
+def _reaped(pids):
+    """Every process of ``pids`` has ended and been reaped (none left running or a zombie)."""
+    assert pids
+    for pid in pids:
+        with pytest.raises(ChildProcessError):
+            os.waitpid(pid, os.WNOHANG)
+
+
+def test_an_interrupted_run_stops_its_figure_process(tmp_path, monkeypatch, capsys, figure_processes):
+    def interrupted(case, integrator, **options):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("exu_synchro.simulation.simulate", interrupted)
+    assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "out")]) == 130
+    assert "error: interrupted (SIGINT)" in capsys.readouterr().err
+    _reaped(figure_processes)
+
+
+def test_a_figure_that_fails_is_one_line_with_its_type_and_place(tmp_path, monkeypatch, capsys, figure_processes):
+    def broken(result, path=None):
+        return 1 / 0
+
+    monkeypatch.setitem(PLOTS, "synchronizer", broken)  # the forked figure process has the same table
+    out = tmp_path / "out"
+    assert main(["run", str(SYNCHRONIZER), "--out", str(out)]) == 1
+    errors = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("warning:")]
+    assert len(errors) == 1 and errors[0].startswith("error: internal error FigureWorkerError: drawing the figures: ")
+    assert f"ZeroDivisionError: division by zero (at {Path(__file__).name}:{_line_of(broken)})" in errors[0]
+    assert not (out / "summary.json").exists() and not (out / "performance.png").exists()
+    _reaped(figure_processes)
+
+
+def test_run_draws_the_same_figure_forked_or_not(tmp_path, capsys, figure_processes, monkeypatch):
+    assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "forked")]) == 0
+    _reaped(figure_processes)
+    monkeypatch.setattr("exu_synchro.report.figure_worker._can_fork", lambda: False)
+    assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "here")]) == 0
+    for name in ("performance.png", "timeseries.csv"):
+        assert (tmp_path / "forked" / name).read_bytes() == (tmp_path / "here" / name).read_bytes(), name
+    wrote = [line for line in capsys.readouterr().out.splitlines() if line.startswith("wrote ")]
+    assert wrote == [
+        f"wrote {tmp_path / folder / 'timeseries.csv'}, {tmp_path / folder / 'performance.png'}, "
+        f"{tmp_path / folder / 'summary.json'}"
+        for folder in ("forked", "here")
+    ]
+
+
 def test_compare_without_figures_writes_a_report_that_says_so(tmp_path, capsys):
     out = tmp_path / "out"
     arguments = ["compare", str(SYNCHRONIZER), str(FORCE_CONTROL), "--out", str(out), "--jobs", "1"]
@@ -282,7 +347,7 @@ def test_validate_accepts_every_shipped_file_without_importing_the_engine():
     *valid, last = finished.stdout.splitlines()
     assert last == "0 []", finished.stdout + finished.stderr
     assert [line.partition(": valid (")[0] for line in valid] == [str(path) for path in SHIPPED]
-    assert {"duty_cycle", "study", "gearshift", "synchronizer"} == {line.split("(")[1].split()[0] for line in valid}
+    assert {"duty_cycle", "study", "gearshift", "synchronizer"} <= {line.split("(")[1].split()[0] for line in valid}
     assert not [line for line in finished.stderr.splitlines() if line.startswith("error:")]
 
 

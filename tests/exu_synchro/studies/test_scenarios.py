@@ -100,5 +100,6 @@ def test_a_scenario_where_the_base_case_cannot_synchronize_stops_the_study_namin
     stuck = '[[scenario]]\nname = "stuck"\nscenario_class = "downshift"\nweight = 1.0\nshift_force_N = 1.0\n'
     write_study(SCENARIOS + stuck, "scenarios.toml")  # 1 N gives less cone torque than the splash drag
     study = load_study(write_study(STUDY))
-    with pytest.raises(CaseError, match=r"base_case: the base case does not run: scenario stuck: .*shift_force.force_N: the largest force"):
+    refused = r"base_case: the base case does not run: scenario stuck: .*shift_force.force_N: the largest force"
+    with pytest.raises(CaseError, match=refused):
         study.run(tmp_path / "out", scheduler=SERIAL, progress=False)
