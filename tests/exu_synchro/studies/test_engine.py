@@ -151,9 +151,7 @@ def test_killing_a_worker_loses_no_row_and_doubles_none(write_study, external_cl
 CLIENT = textwrap.dedent(
     """
     import sys
-    from exu_synchro.cases import parse_case
-from exu_synchro.results import case_sha256
-from exu_synchro.studies import load_study
+    from exu_synchro.studies import load_study
 
     if __name__ == "__main__":
         load_study(sys.argv[1]).run(sys.argv[2], scheduler="serial", progress=False)
