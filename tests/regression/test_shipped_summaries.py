@@ -1,4 +1,4 @@
-"""Regression: summary.json of every shipped case with both integrators against the values of 2026-12-18.
+"""Regression: summary.json of the shipped cases with both integrators against the values of 2026-12-23.
 
 First taken after the package was reorganised by concept (issue 9), when every
 value was checked against the summaries recorded before the move. Re-taken the
@@ -9,7 +9,16 @@ RADAU5 (it now hands the integrators its forward-difference Jacobian, which
 moves RADAU5's Newton path by 1e-9 to 1e-6 relative, inside its rtol; Exudyn
 bitwise equal); RADAU5's 3->2 cycloidal shift (7e-9 relative: forward differences now step
 away from zero, and this downshift differentiates at negative values; checked
-by reverting that one line); the new key step_halvings (0 everywhere). The cases
+by reverting that one line); the new key step_halvings (0 everywhere). Re-taken
+on 2026-12-23: the keys added by the design studies (status, geometry,
+law_coefficients, strike_count, peak_strike_speed, rise_fraction_at_shift_end,
+wear_groove_uniformity) are new; two fixes of the integrators moved values,
+each onto the other integrator's: Exudyn's restart at a switch into a moving
+constraint target (the inverse synchronizer's phase 2 149.99001 -> 149.98978
+ms, RADAU5 149.98978; friction work 98.595 -> 98.530 J, RADAU5 98.530) and
+RADAU5 stepping through fully constrained phases (the two synchronizer cases'
+step counts only: 252 -> 276, 83 -> 259); every other value agreed to 1e-9.
+The self-energizing and Harpoon-Shift cases (Exudyn) were added. The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
 recordings agreed bitwise), another CPU may still round differently, and that
@@ -28,7 +37,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-RECORDED = json.loads((Path(__file__).parent / "summaries_2026-12-18.json").read_text())
+RECORDED = json.loads((Path(__file__).parent / "summaries_2026-12-23.json").read_text())
 TOLERANCE = 1e-9
 NOT_RESULTS = {"wall_time"}
 
