@@ -17,7 +17,10 @@ every concept::
     reflected_inertia_kgm2 = 0.2
     oil_temperature_C = 90.0
 
-How a quantity enters a concept's case is the concept's business:
+How a quantity enters a concept's case is the concept's business (the
+reflected inertia is the inertia the synchronizer brings to speed: the cone
+synchronizer's gear, the self-energizing one's clutch gear, the Harpoon-Shift's
+motor 1 with its coupling):
 :data:`SCENARIO_KEYS` maps each case kind to the quantities it can take and
 the case keys each one sets (:func:`scenario_overrides`). A scenario that
 gives a quantity a concept cannot represent is refused for that concept,
@@ -133,7 +136,10 @@ SCENARIO_KEYS: dict[str, dict[str, Callable[[dict, float], dict]]] = {
         "speed_difference_rpm": lambda data, value: {
             "initial.sleeve_speed_rpm": _value(data, "initial.gear_speed_rpm") + value
         },
-        "reflected_inertia_kgm2": lambda data, value: {"drivetrain.motor_1_inertia_kgm2": value},
+        "reflected_inertia_kgm2": lambda data, value: {
+            "drivetrain.motor_1_inertia_kgm2": value,
+            "drivetrain.motor_1_inertia_factor": 1.0,
+        },
         "supply_pressure_bar": lambda data, value: {"actuator.supply_pressure_bar": value},
     },
 }
