@@ -49,6 +49,7 @@ from ..physics import friction
 from ..physics.disc_spring import ramp_boost_force, ramp_gain
 from ..physics.tooth_contact import kelvin_voigt_force, modified_coulomb, pointed_tooth_penetration
 from .pneumatic_actuator import PneumaticDrive
+from .synchronizer_laws import OilViscosity
 
 __all__ = [
     "COORDINATES",
@@ -171,22 +172,12 @@ class SelfEnergizingLaws:
         teeth = case.sleeve_teeth
         self.contact = (teeth.contact_stiffness, teeth.contact_damping, teeth.friction_coefficient)
         self.transition = teeth.friction_transition_speed
-        self._viscosity_cache = (None, 0.0)
+        self._viscosity = OilViscosity(self.case.oil)
 
     # -- oil and films --------------------------------------------------------------------------------------
     def dynamic_viscosity(self, t: float) -> float:
         """Oil dynamic viscosity [Pa s]; the temperature rises linearly over the stated time (Walther's law)."""
-        cached_time, cached_value = self._viscosity_cache
-        if t == cached_time:
-            return cached_value
-        oil = self.case.oil
-        rise = oil.temperature_rise_C * min(t / oil.temperature_rise_time, 1.0)
-        nu = friction.kinematic_viscosity_walther(
-            oil.temperature_C + rise, oil.viscosity_mm2s, oil.temperature_C, oil.walther_slope
-        )
-        value = oil.density_kg_m3 * float(nu) * 1e-6
-        self._viscosity_cache = (t, value)
-        return value
+        return self._viscosity(t)
 
     def gap(self, q) -> float:
         """Film thickness of each cone pair [m]: the two films in series close by half the package travel each."""

@@ -22,13 +22,35 @@ import numpy as np
 
 from ..physics import friction
 
-__all__ = ["COORDINATES", "XS", "PHIS", "XR", "PHIR", "PHIG", "SynchronizerLaws", "shift_force_applied"]
+__all__ = ["COORDINATES", "XS", "PHIS", "XR", "PHIR", "PHIG", "OilViscosity", "SynchronizerLaws", "shift_force_applied"]
 
 COORDINATES = ("x_s", "phi_s", "x_r", "phi_r", "phi_g")
 XS, PHIS, XR, PHIR, PHIG = range(5)
 _SLIDING_REGULARIZATION_M_S = 1e-4  # tanh width of the axial Coulomb sliding laws
 _FILM_PHASES = ("1a", "1b", "1c", "1d", "1e")
 _DRY_PHASES = ("1f", "2", "3a")
+
+
+class OilViscosity:
+    """The dynamic viscosity [Pa s] of a case's oil at time ``t``: the temperature rises linearly over the stated
+    time (Walther's law, :func:`~exu_synchro.physics.friction.kinematic_viscosity_walther`); the last value is
+    kept, as a step evaluates its laws several times at one time."""
+
+    def __init__(self, oil):
+        self.oil = oil
+        self._last = (None, 0.0)
+
+    def __call__(self, t: float) -> float:
+        if t == self._last[0]:
+            return self._last[1]
+        oil = self.oil
+        rise = oil.temperature_rise_C * min(t / oil.temperature_rise_time, 1.0)
+        nu = friction.kinematic_viscosity_walther(
+            oil.temperature_C + rise, oil.viscosity_mm2s, oil.temperature_C, oil.walther_slope
+        )
+        value = oil.density_kg_m3 * float(nu) * 1e-6
+        self._last = (t, value)
+        return value
 
 
 @dataclass
@@ -70,8 +92,7 @@ class SynchronizerLaws:
         self.film_torque_coefficient = float(
             friction.viscous_drag_torque(1.0, self.radius, self.contact_length, 1.0, 1.0)
         )
-        self._viscosity_cache = (None, 0.0)
-        self._temperature_rise_time = case.oil.temperature_rise_time
+        self._viscosity = OilViscosity(case.oil)
 
     # -- scalar laws ------------------------------------------------------------
     def shift_force(self, t: float) -> float:
@@ -89,17 +110,7 @@ class SynchronizerLaws:
 
     def dynamic_viscosity(self, t: float) -> float:
         """Oil dynamic viscosity [Pa s] with the temperature rising linearly over the stated time."""
-        cached_time, cached_value = self._viscosity_cache
-        if t == cached_time:
-            return cached_value
-        oil = self.case.oil
-        rise = oil.temperature_rise_C * min(t / self._temperature_rise_time, 1.0)
-        nu = friction.kinematic_viscosity_walther(
-            oil.temperature_C + rise, oil.viscosity_mm2s, oil.temperature_C, oil.walther_slope
-        )
-        value = oil.density_kg_m3 * float(nu) * 1e-6
-        self._viscosity_cache = (t, value)
-        return value
+        return self._viscosity(t)
 
     def gap(self, q) -> float:
         return self.c0 - (q[XS] - q[XR])

@@ -233,3 +233,21 @@ def devtools():
     if not CHROMIUM.is_file():
         pytest.skip(f"headless chromium not installed ({CHROMIUM} is absent; CI installs Debian's chromium package)")
     return SimpleNamespace(inspect_page=inspect_page, page_problems=page_problems, requested_urls=requested_urls)
+
+
+@pytest.fixture
+def forking(monkeypatch) -> list[int]:
+    """The pids of the processes the test forks; forked even though the suite's other tests left idle threads
+    behind (tqdm's monitor, Dask's): the children here only draw and write files."""
+    pids = []
+    fork = os.fork
+
+    def recorded():
+        pid = fork()
+        if pid:
+            pids.append(pid)
+        return pid
+
+    monkeypatch.setattr("exu_synchro.report.figure_worker._can_fork", lambda: True)
+    monkeypatch.setattr(os, "fork", recorded)
+    return pids

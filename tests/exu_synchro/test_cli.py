@@ -203,23 +203,6 @@ def test_run_writes_the_figure_unless_no_figures(tmp_path, capsys):
     assert "performance.png" not in capsys.readouterr().out.splitlines()[-1]
 
 
-@pytest.fixture
-def figure_processes(monkeypatch) -> list[int]:
-    """The pids of the figure processes the test forks (forked even though other tests left idle threads)."""
-    pids = []
-    fork = os.fork
-
-    def recorded():
-        pid = fork()
-        if pid:
-            pids.append(pid)
-        return pid
-
-    monkeypatch.setattr("exu_synchro.report.figure_worker._can_fork", lambda: True)
-    monkeypatch.setattr(os, "fork", recorded)
-    return pids
-
-
 def _reaped(pids):
     """Every process of ``pids`` has ended and been reaped (none left running or a zombie)."""
     assert pids
@@ -228,17 +211,17 @@ def _reaped(pids):
             os.waitpid(pid, os.WNOHANG)
 
 
-def test_an_interrupted_run_stops_its_figure_process(tmp_path, monkeypatch, capsys, figure_processes):
+def test_an_interrupted_run_stops_its_figure_process(tmp_path, monkeypatch, capsys, forking):
     def interrupted(case, integrator, **options):
         raise KeyboardInterrupt
 
     monkeypatch.setattr("exu_synchro.simulation.simulate", interrupted)
     assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "out")]) == 130
     assert "error: interrupted (SIGINT)" in capsys.readouterr().err
-    _reaped(figure_processes)
+    _reaped(forking)
 
 
-def test_a_figure_that_fails_is_one_line_with_its_type_and_place(tmp_path, monkeypatch, capsys, figure_processes):
+def test_a_figure_that_fails_is_one_line_with_its_type_and_place(tmp_path, monkeypatch, capsys, forking):
     def broken(result, path=None):
         return 1 / 0
 
@@ -249,12 +232,12 @@ def test_a_figure_that_fails_is_one_line_with_its_type_and_place(tmp_path, monke
     assert len(errors) == 1 and errors[0].startswith("error: internal error FigureWorkerError: drawing the figures: ")
     assert f"ZeroDivisionError: division by zero (at {Path(__file__).name}:{_line_of(broken)})" in errors[0]
     assert not (out / "summary.json").exists() and not (out / "performance.png").exists()
-    _reaped(figure_processes)
+    _reaped(forking)
 
 
-def test_run_draws_the_same_figure_forked_or_not(tmp_path, capsys, figure_processes, monkeypatch):
+def test_run_draws_the_same_figure_forked_or_not(tmp_path, capsys, forking, monkeypatch):
     assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "forked")]) == 0
-    _reaped(figure_processes)
+    _reaped(forking)
     monkeypatch.setattr("exu_synchro.report.figure_worker._can_fork", lambda: False)
     assert main(["run", str(SYNCHRONIZER), "--out", str(tmp_path / "here")]) == 0
     for name in ("performance.png", "timeseries.csv"):

@@ -9,24 +9,8 @@ from exu_synchro.models.phases import Constraint, Event, Phase, PhaseModel
 from exu_synchro.models.pneumatic_actuator import PRESSURE_SCALE, PneumaticDrive
 from exu_synchro.solvers import SolverSettings, integrate
 
-#: assumed: a truck-size shift cylinder (30 mm bore, 10 mm stroke) fed by 7 bar through a small solenoid valve
-ACTUATOR = {
-    "supply_pressure_bar": 7.0,
-    "ambient_pressure_bar": 1.0,
-    "supply_temperature_K": 293.15,
-    "piston_diameter_mm": 30.0,
-    "dead_volume_cm3": 5.0,
-    "stroke_mm": 10.0,
-    "polytropic_exponent": 1.4,
-    "valve": {"flow_law": "iso6358", "sonic_conductance_l_s_bar": 0.3, "critical_pressure_ratio": 0.3},
-    "valve_delay_ms": 2.0,
-    "valve_opening_time_ms": 3.0,
-    "spring_rate_N_mm": 5.0,
-    "spring_preload_N": 20.0,
-    "seal_friction_N": 10.0,
-    "seal_regularization_speed_mm_s": 1.0,
-    "viscous_friction_Ns_m": 20.0,
-}
+from ..cases.test_pneumatic_section import GOOD as ACTUATOR
+
 MASS = 1.5  # assumed: piston, rod, fork and sleeve [kg]
 END_TIME = 0.04  # s: the stroke ends at about 20 ms
 

@@ -28,24 +28,6 @@ def result():
         return simulate(load_case(CASES / "generic_synchronizer.toml"))
 
 
-@pytest.fixture
-def forking(monkeypatch) -> list[int]:
-    """The pids of the processes the test forks; forked even though the suite's other tests left idle threads
-    behind (tqdm's monitor, Dask's): the children here only draw and write files."""
-    pids = []
-    fork = os.fork
-
-    def recorded():
-        pid = fork()
-        if pid:
-            pids.append(pid)
-        return pid
-
-    monkeypatch.setattr("exu_synchro.report.figure_worker._can_fork", lambda: True)
-    monkeypatch.setattr(os, "fork", recorded)
-    return pids
-
-
 def _reaped(*pids):
     """Every one of ``pids`` has ended and been reaped (none is left running or a zombie)."""
     for pid in pids:
