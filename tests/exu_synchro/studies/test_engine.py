@@ -62,8 +62,9 @@ def test_a_row_names_its_case_by_the_digest_of_its_summary(serial_rows):
     """A row's ``case_sha256`` is the provenance digest of the validated case the point ran."""
     study_file, rows = serial_rows
     study = load_study(study_file)
-    row = rows.iloc[0]
-    inputs = {key: float(row[key]) for key in ("cone.friction_coefficient", "shift_force.force_N.1")}
+    keys = ("cone.friction_coefficient", "shift_force.force_N.1")
+    row = rows.dropna(subset=list(keys)).iloc[0]  # a design point (the base case's row has no factor values)
+    inputs = {key: float(row[key]) for key in keys}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the shipped case's provenance warnings are tested elsewhere
         case = parse_case(point_case_data(study.base_data, study.spec.fixed, inputs))
