@@ -10,7 +10,7 @@ summary.json in a folder still means that every other file of the run is
 complete.
 
 The child is sent :class:`FigureData`, the result's fields as plain values
-(numpy arrays, dicts, the validated case, the phases as plain intervals):
+(numpy arrays, dicts, the validated case, the phases):
 unpickling the result itself would import the results layer, and with it the
 models, the solvers and Exudyn, into the child. A figure function reads a
 result's attributes only (``time``, ``series``, ``phases``, ``metrics``,
@@ -30,7 +30,7 @@ import pickle
 import signal
 import threading
 import traceback
-from dataclasses import dataclass, fields
+from dataclasses import fields
 from pathlib import Path
 
 from .result_figures import save_figures
@@ -255,27 +255,13 @@ def _import_matplotlib() -> None:
     import matplotlib.figure  # noqa: F401
 
 
-@dataclass(frozen=True)
-class PlainInterval:
-    """A phase as a figure reads it (the attributes of :class:`~exu_synchro.results.PhaseInterval`)."""
-
-    name: str
-    start: float
-    end: float
-    end_event: str
-
-    @property
-    def duration(self) -> float:
-        return self.end - self.start
-
-
 class FigureData:
     """A result's fields for its figures, of classes that the child has loaded already (numpy's, the cases').
 
     Every field of the result (a dataclass) whose value is not an object of
     the engine's layers (the integrator's raw ``history``, a gearshift's
-    ``wear``), the ``phases`` as :class:`PlainInterval`, and ``kind``,
-    ``name`` and ``status``.
+    ``wear``; the ``phases`` are :class:`~exu_synchro.report.phase_interval.PhaseInterval`
+    of the report layer), and ``kind``, ``name`` and ``status``.
     """
 
     def __init__(self, result):
@@ -283,7 +269,6 @@ class FigureData:
             value = getattr(result, field.name)
             if not _of_the_engine(value):
                 setattr(self, field.name, value)
-        self.phases = [PlainInterval(p.name, p.start, p.end, p.end_event) for p in result.phases]
         self.kind, self.name, self.status = result.kind, result.name, result.status
 
 

@@ -9,9 +9,7 @@ from __future__ import annotations
 
 from ..solvers.history import FAILED_EVENT
 from .gearshift import gearshift_series
-from .harpoon_shift import harpoon_shift_series
-from .result import PhaseInterval, ShiftResult
-from .self_energizing import self_energizing_series
+from .result import PhaseInterval, ShiftResult, reported_series
 from .synchronizer import synchronizer_series
 
 __all__ = ["failed_result", "SERIES"]
@@ -20,8 +18,8 @@ __all__ = ["failed_result", "SERIES"]
 SERIES = {
     "synchronizer": synchronizer_series,
     "gearshift": gearshift_series,
-    "harpoon_shift": harpoon_shift_series,
-    "self_energizing": self_energizing_series,
+    "harpoon_shift": reported_series,
+    "self_energizing": reported_series,
 }
 
 

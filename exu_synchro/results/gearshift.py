@@ -10,26 +10,13 @@ from ..models.gearshift import GROOVE_KINEMATICS_UNITS
 from ..models.meshing import STRIKE
 from ..solvers.history import RawHistory
 from .energy import energy_balance_error
-from .result import GearshiftResult, PhaseInterval, RunSeries, evaluate_outputs, trapezoid_integral
+from .result import GearshiftResult, RunSeries, reported_series, trapezoid_integral
 from .wear import ShiftWear
 
 __all__ = ["gearshift_result", "gearshift_series", "PER_SAMPLE_ROWS"]
 
 #: declared series with a row per sample (arrays of shape (N, k)): typed fields of the result, not columns
 PER_SAMPLE_ROWS = ("node_loads", "pin_line_loads", "pin_sliding_speeds")
-
-
-def _reported_phases(model, history: RawHistory):
-    """Merge the engine phases into the reported ones (the meshing sub-phases are one phase III)."""
-    merged = []
-    for record in history.phases:
-        name = model.report_phase(record.name)
-        if merged and merged[-1][0] == name:
-            merged[-1][2] = record.end
-            merged[-1][3] = record.end_event
-        else:
-            merged.append([name, record.start, record.end, record.end_event])
-    return [PhaseInterval(name, float(start), float(end), event) for name, start, end, event in merged]
 
 
 def _motor_metrics(cam_angle, cam_speed, seed_phase, works) -> dict:
@@ -51,15 +38,7 @@ def _motor_metrics(cam_angle, cam_speed, seed_phase, works) -> dict:
 
 def gearshift_series(model, history: RawHistory) -> RunSeries:
     """The declared series, the reported and the engine phase at every sample, the reported phases, the pin rows."""
-    declared = evaluate_outputs(model, history)
-    rows = {name: declared.pop(name) for name in PER_SAMPLE_ROWS}
-    units = {output.name: output.unit for output in model.outputs if output.name not in PER_SAMPLE_ROWS}
-    engine_phase = history.phase_names().astype(str)
-    series = dict(declared)
-    series["phase"] = np.array([model.report_phase(p) for p in engine_phase])
-    series["engine_phase"] = engine_phase
-    units.update(phase="-", engine_phase="-")
-    return RunSeries(series, units, _reported_phases(model, history), rows)
+    return reported_series(model, history, PER_SAMPLE_ROWS)
 
 
 def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:

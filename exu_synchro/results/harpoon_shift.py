@@ -38,9 +38,9 @@ from ..physics.torque_spring import (
 from ..solvers.history import RawHistory
 from ..units import RPM_PER_RAD_S
 from .energy import energy_balance_error, kinetic_energy_change
-from .result import PhaseInterval, RunSeries, ShiftResult, evaluate_outputs
+from .result import ShiftResult, reported_series
 
-__all__ = ["harpoon_shift_result", "harpoon_shift_series", "oscillation", "DISSIPATIVE_TERMS"]
+__all__ = ["harpoon_shift_result", "oscillation", "DISSIPATIVE_TERMS"]
 
 #: the named works that are dissipation (negative) in a Harpoon-Shift run
 DISSIPATIVE_TERMS = (
@@ -51,29 +51,6 @@ DISSIPATIVE_TERMS = (
     "linear_damping",
     "actuator_seal",
 )
-
-
-def _stages(history: RawHistory) -> list[PhaseInterval]:
-    """The engine phases merged into the seed's stages."""
-    stages: list[PhaseInterval] = []
-    for phase in history.phases:
-        stage = REPORTED_STAGE[phase.name]
-        if stages and stages[-1].name == stage:
-            stages[-1] = PhaseInterval(stage, stages[-1].start, float(phase.end), phase.end_event)
-        else:
-            stages.append(PhaseInterval(stage, float(phase.start), float(phase.end), phase.end_event))
-    return stages
-
-
-def harpoon_shift_series(model, history: RawHistory) -> RunSeries:
-    """The declared series, the stage and the engine phase at every sample, and the stages."""
-    series = evaluate_outputs(model, history)
-    engine = history.phase_names().astype(str)
-    series["phase"] = np.array([REPORTED_STAGE[name] for name in engine])
-    series["engine_phase"] = engine
-    units = {output.name: output.unit for output in model.outputs}
-    units.update(phase="-", engine_phase="-")
-    return RunSeries(series, units, _stages(history))
 
 
 def oscillation(time, values) -> dict:
@@ -125,7 +102,7 @@ def energy_criterion(case) -> dict:
 def harpoon_shift_result(case, model, history: RawHistory) -> ShiftResult:
     """Named series and metrics of a Harpoon-Shift run."""
     t = history.time
-    run = harpoon_shift_series(model, history)
+    run = reported_series(model, history)
     series, stages = run.series, run.phases
     works = history.supplied_work
     locked = [p for p in history.phases if REPORTED_STAGE[p.name] == "7"]

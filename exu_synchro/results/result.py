@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..report.files import atomic_write
+from ..report.phase_interval import PhaseInterval
 from ..report.result_figures import RUN_FIGURES, plot_result, save_figures
 from .display import result_html, result_repr
 from .provenance import provenance
@@ -31,25 +32,13 @@ __all__ = [
     "trapezoid_integral",
     "plain",
     "evaluate_outputs",
+    "reported_phases",
+    "reported_series",
     "TIMESERIES_PARQUET",
 ]
 
 #: the Parquet copy of timeseries.csv that ``save(..., parquet=True)`` writes
 TIMESERIES_PARQUET = "timeseries.parquet"
-
-
-@dataclass(frozen=True)
-class PhaseInterval:
-    """One phase of a run: name, start and end [s], and the event that ended it."""
-
-    name: str
-    start: float
-    end: float
-    end_event: str
-
-    @property
-    def duration(self) -> float:
-        return self.end - self.start
 
 
 @dataclass(frozen=True)
@@ -289,6 +278,33 @@ class GearshiftResult(ShiftResult):
 def evaluate_outputs(model, history) -> dict[str, np.ndarray]:
     """Evaluate every series the model declared on a history: name -> array."""
     return {output.name: np.asarray(output.function(history)) for output in model.outputs}
+
+
+def reported_phases(model, history) -> list[PhaseInterval]:
+    """The history's phases as the model reports them (``model.report_phase``), consecutive ones merged."""
+    phases: list[PhaseInterval] = []
+    for record in history.phases:
+        name = model.report_phase(record.name)
+        if phases and phases[-1].name == name:
+            phases[-1] = PhaseInterval(name, phases[-1].start, float(record.end), record.end_event)
+        else:
+            phases.append(PhaseInterval(name, float(record.start), float(record.end), record.end_event))
+    return phases
+
+
+def reported_series(model, history, row_names=()) -> RunSeries:
+    """The declared series with the reported and the engine phase at every sample, and the reported phases.
+
+    The declared series named in ``row_names`` (a row per sample, shape (N, k)) become the run's rows.
+    """
+    series = evaluate_outputs(model, history)
+    rows = {name: series.pop(name) for name in row_names}
+    engine_phase = history.phase_names().astype(str)
+    series["phase"] = np.array([model.report_phase(name) for name in engine_phase])
+    series["engine_phase"] = engine_phase
+    units = {output.name: output.unit for output in model.outputs if output.name not in rows}
+    units.update(phase="-", engine_phase="-")
+    return RunSeries(series, units, reported_phases(model, history), rows)
 
 
 def plain(value):

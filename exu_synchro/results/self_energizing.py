@@ -13,32 +13,9 @@ import numpy as np
 from ..models.self_energizing_laws import make_drive
 from ..solvers.history import RawHistory
 from .energy import energy_balance_error, kinetic_energy_change
-from .result import PhaseInterval, RunSeries, ShiftResult, evaluate_outputs, trapezoid_integral
+from .result import ShiftResult, reported_series, trapezoid_integral
 
-__all__ = ["self_energizing_result", "self_energizing_series", "stage_intervals", "contact_count"]
-
-
-def stage_intervals(model, history: RawHistory) -> list[PhaseInterval]:
-    """The history's phases as the model reports them, consecutive ones of the same stage merged."""
-    stages: list[PhaseInterval] = []
-    for record in history.phases:
-        name = model.report_phase(record.name)
-        if stages and stages[-1].name == name:
-            stages[-1] = PhaseInterval(name, stages[-1].start, float(record.end), record.end_event)
-        else:
-            stages.append(PhaseInterval(name, float(record.start), float(record.end), record.end_event))
-    return stages
-
-
-def self_energizing_series(model, history: RawHistory) -> RunSeries:
-    """The declared series, the stage and the engine phase at every sample; the stages as phases."""
-    series = evaluate_outputs(model, history)
-    engine = history.phase_names().astype(str)
-    series["phase"] = np.array([model.report_phase(name) for name in engine])
-    series["engine_phase"] = engine
-    units = {output.name: output.unit for output in model.outputs}
-    units["phase"] = units["engine_phase"] = "-"
-    return RunSeries(series, units, stage_intervals(model, history))
+__all__ = ["self_energizing_result", "contact_count"]
 
 
 def contact_count(force: np.ndarray) -> int:
@@ -50,7 +27,7 @@ def contact_count(force: np.ndarray) -> int:
 def self_energizing_result(case, model, history: RawHistory) -> ShiftResult:
     """Series and metrics of a run (see the module docstring)."""
     t = history.time
-    run = self_energizing_series(model, history)
+    run = reported_series(model, history)
     series, stages = run.series, run.phases
     works = history.supplied_work
     synchronization = next(p for p in stages if p.name == "synchronization")
