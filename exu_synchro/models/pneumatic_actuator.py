@@ -23,6 +23,7 @@ volume stays positive); polytropic chamber without a heat-transfer law.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,33 +89,13 @@ class PneumaticDrive:
 
     def _valve_flow(self, pressure):
         """Mass flow [kg/s] of the fully open valve at the chamber pressure."""
-        cylinder, valve = self._cylinder, self.actuator.valve
-        if cylinder.iso6358:
-            return pneumatics.iso6358_mass_flow(
-                cylinder.supply_pressure,
-                pressure,
-                cylinder.supply_temperature,
-                cylinder.sonic_conductance,
-                valve.critical_pressure_ratio,
-            )
-        return pneumatics.orifice_mass_flow(
-            cylinder.supply_pressure, pressure, valve.air_density_kg_m3, cylinder.discharge_area
-        )
+        cylinder = self._cylinder
+        return cylinder.flow_law(cylinder.supply_pressure, pressure, *cylinder.flow_parameters)
 
     def _valve_slope(self, pressure) -> float:
         """``d m'_valve / d p`` at the chamber pressure (fully open valve)."""
-        cylinder, valve = self._cylinder, self.actuator.valve
-        if cylinder.iso6358:
-            return pneumatics.iso6358_mass_flow_slopes(
-                cylinder.supply_pressure,
-                pressure,
-                cylinder.supply_temperature,
-                cylinder.sonic_conductance,
-                valve.critical_pressure_ratio,
-            )[1]
-        return pneumatics.orifice_mass_flow_slopes(
-            cylinder.supply_pressure, pressure, valve.air_density_kg_m3, cylinder.discharge_area
-        )[1]
+        cylinder = self._cylinder
+        return cylinder.flow_slopes(cylinder.supply_pressure, pressure, *cylinder.flow_parameters)[1]
 
     def _chamber(self, q, v):
         """``(travel, speed, pressure, volume)`` of the piston and chamber."""
@@ -264,9 +245,9 @@ class _Cylinder:
     exponent: float
     valve_delay: float
     valve_opening_time: float
-    iso6358: bool
-    sonic_conductance: float
-    discharge_area: float
+    flow_law: Callable  # ``law(supply_pressure, chamber_pressure, *flow_parameters)`` of the valve's flow law
+    flow_slopes: Callable  # its slopes (d/d supply, d/d chamber pressure), same arguments
+    flow_parameters: tuple
     spring_rate: float
     spring_preload: float
     seal_friction: float
@@ -275,7 +256,13 @@ class _Cylinder:
 
     @classmethod
     def of(cls, actuator: PneumaticActuator) -> _Cylinder:
-        valve, iso6358 = actuator.valve, actuator.valve.flow_law == "iso6358"
+        valve = actuator.valve
+        if valve.flow_law == "iso6358":
+            laws = pneumatics.iso6358_mass_flow, pneumatics.iso6358_mass_flow_slopes
+            parameters = (actuator.supply_temperature, valve.sonic_conductance, valve.critical_pressure_ratio)
+        else:
+            laws = pneumatics.orifice_mass_flow, pneumatics.orifice_mass_flow_slopes
+            parameters = (valve.air_density_kg_m3, valve.discharge_area)
         return cls(
             area=actuator.piston_area,
             supply_pressure=actuator.supply_pressure,
@@ -285,9 +272,9 @@ class _Cylinder:
             exponent=actuator.polytropic_exponent,
             valve_delay=actuator.valve_delay,
             valve_opening_time=actuator.valve_opening_time,
-            iso6358=iso6358,
-            sonic_conductance=valve.sonic_conductance if iso6358 else 0.0,
-            discharge_area=0.0 if iso6358 else valve.discharge_area,
+            flow_law=laws[0],
+            flow_slopes=laws[1],
+            flow_parameters=parameters,
             spring_rate=actuator.spring_rate,
             spring_preload=actuator.spring_preload,
             seal_friction=actuator.seal_friction,
