@@ -74,8 +74,7 @@ class ScenarioEvaluator:
         return [self._row(point) for point in points]
 
     def _row(self, point) -> dict:
-        from ..comparison.runner import RunTask, run_task  # the engine: only where a run runs
-        from ..results import case_sha256
+        from ..results import case_sha256  # with the engine: only where a run runs
 
         started = time.perf_counter()
         values: dict[str, float] = {}
@@ -87,7 +86,7 @@ class ScenarioEvaluator:
             status, message = "bad input", f"{self.source}: {error}"
         else:
             for scenario in self.scenarios:
-                status, message, measures = self._scenario(data, scenario, run_task, RunTask, warnings)
+                status, message, measures = self._scenario(data, scenario, warnings)
                 if status != "ok":
                     message = f"scenario {scenario.name}: {message}"
                     break
@@ -104,24 +103,23 @@ class ScenarioEvaluator:
         if status == "ok":
             total = sum(scenario.weight for scenario in self.scenarios)
             for measure in self.measures:
-                row[measure] = (
-                    sum(
-                        scenario.weight * values[scenario_column(scenario.name, measure)] for scenario in self.scenarios
-                    )
-                    / total
+                weighted = (
+                    scenario.weight * values[scenario_column(scenario.name, measure)] for scenario in self.scenarios
                 )
+                row[measure] = sum(weighted) / total
             row.update(values)
         return row
 
-    def _scenario(self, data, scenario, run_task, task_type, warnings) -> tuple:
+    def _scenario(self, data, scenario, warnings) -> tuple:
         """``(status, message, measures)`` of the point's case in one scenario."""
         try:
             scenario_data = apply_overrides(data, scenario_overrides(self.kind, data, scenario, self.source))
         except Exception as error:  # the scenario does not fit this concept: a bad input, named
             return "bad input", str(error), {}
-        from ..results.measures import measures_of  # with the engine: only where a run runs
+        from ..comparison.runner import RunTask, run_task  # the engine: only where a run runs
+        from ..results.measures import measures_of
 
-        outcome = run_task(task_type(self.source, self.source, scenario_data, self.integrator))
+        outcome = run_task(RunTask(self.source, self.source, scenario_data, self.integrator))
         warnings.update(outcome.warnings)
         if not outcome.ok:
             return outcome.status, outcome.message, {}
