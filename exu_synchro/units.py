@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["RPM", "RPM_PER_RAD_S", "MM", "MS", "BAR", "SUFFIX_TO_SI", "split_suffix"]
+__all__ = ["RPM", "RPM_PER_RAD_S", "MM", "MS", "BAR", "SUFFIX_TO_SI", "split_suffix", "unit_label"]
 
 #: rad/s per rpm
 RPM = 2.0 * math.pi / 60.0
@@ -83,3 +83,25 @@ def split_suffix(key: str):
 
 
 _BY_LENGTH = sorted(SUFFIX_TO_SI, key=len, reverse=True)
+
+#: how an axis or a table writes the unit of a suffix that is not SI as it stands
+_LABELS = {
+    "kmh": "km/h",
+    "mm_s": "mm/s",
+    "N_mm": "N/mm",
+    "mm2": "mm^2",
+    "cm3": "cm^3",
+    "l_s_bar": "dm^3/(s bar)",
+}
+
+
+def unit_label(suffix: str) -> str:
+    """The unit of a key suffix as an engineer writes it: ``"N_m"`` -> ``"N/m"``, ``"mm"`` -> ``"mm"``.
+
+    A suffix that converts as it is (an SI unit) reads as its SI unit; a
+    scaled one as its own symbol (``rpm``, ``deg``, ``bar``).
+    """
+    if suffix in _LABELS:
+        return _LABELS[suffix]
+    convert, si_unit = SUFFIX_TO_SI[suffix]
+    return si_unit if convert is float else suffix

@@ -77,26 +77,34 @@ def plot_torque_overlay(results, labels, path=None):
     return figure
 
 
-def plot_minimum_speed(points, criterion, path=None):
-    """Engaged (circles) and not engaged (crosses) runs over spring rate and speed difference, with eqs. 1-3.
+def plot_minimum_speed(points, criteria, path=None, thresholds=(), factor_label="spring rate k_s1 [N/m]"):
+    """Engaged (circles) and not engaged (crosses) runs over a factor and the speed difference, with eqs. 1-3.
 
     Parameters
     ----------
-    points : sequence of (spring_rate [N/m], speed_difference [rpm], engaged)
-    criterion : sequence of (spring_rate [N/m], ideal minimum speed [rpm])
-        The energy criterion's curve.
+    points : sequence of (factor value, speed difference [rpm], engaged)
+    criteria : dict of label -> sequence of (factor value, minimum speed [rpm])
+        The energy criterion's curves (the ideal one, the one with friction).
+    thresholds : sequence of (factor value, highest not engaged, lowest engaged) [rpm]
+        The brackets of the minimum engagement speed, drawn as vertical bars.
+    factor_label : str
+        The x axis label.
     """
-    figure = new_figure(figsize=(7, 4.5))
-    axes = figure.subplots(1, 1, gridspec_kw=fixed_margins(7, 4.5))
-    rates, speeds, engaged = (np.asarray(column) for column in zip(*points))
+    figure = new_figure(figsize=(9, 4.5))
+    axes = figure.subplots(1, 1, gridspec_kw=fixed_margins(9, 4.5, right=2.9, top=0.3))
+    values, speeds, engaged = (np.asarray(column) for column in zip(*points))
     engaged = engaged.astype(bool)
-    axes.plot(rates[engaged], speeds[engaged], "o", mfc="none", label="engaged")
-    axes.plot(rates[~engaged], speeds[~engaged], "x", label="not engaged")
-    axes.plot(*zip(*criterion), "-", color="0.3", label="energy criterion (eqs. 1-3)")
-    axes.set_xlabel("spring rate k_s1 [N/m]")
+    axes.plot(values[engaged], speeds[engaged], "o", mfc="none", color="C2", label="engaged")
+    axes.plot(values[~engaged], speeds[~engaged], "x", color="C3", label="not engaged")
+    for (label, curve), style in zip(criteria.items(), ("-", "--", ":")):
+        axes.plot(*zip(*curve), style, color="0.3", label=plain_text(label))
+    for index, (value, low, high) in enumerate(thresholds):
+        label = "minimum engagement speed (bracket)" if index == 0 else None
+        axes.plot([value, value], [low, high], "-", color="C0", lw=4, alpha=0.5, label=label)
+    axes.set_xlabel(plain_text(factor_label))
     axes.set_ylabel("speed difference [rpm]")
     axes.grid(alpha=0.3)
-    axes.legend(fontsize=8)
+    axes.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     if path is not None:
         save_figure(figure, path, DPI)
     return figure

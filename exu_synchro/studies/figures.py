@@ -15,7 +15,9 @@ What each method draws:
     output over the two factors with the run points marked (seed 000's
     performance diagrams); more: small multiples, one contour per pair of
     varied factors with the other factors at their middle level. A factor with
-    one value is not varied and not drawn.
+    one value is not varied and not drawn. A grid whose runs say whether they
+    engaged (the Harpoon-Shift) over the sleeve speed and one other factor
+    adds the engagement map (:mod:`~exu_synchro.studies.engagement`).
 ``one_at_a_time``
     a tornado chart per output (bars from the nominal output to the output at
     the lowest and at the highest level, factors sorted by the swing) and the
@@ -43,8 +45,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..comparison.verdicts import VERDICT_METRICS
+from ..report.harpoon_shift_figures import plot_minimum_speed
 from ..report.run_figures import plain_text
-from ..units import split_suffix
+from ..units import split_suffix, unit_label
 
 __all__ = ["StudyFigure", "study_figures", "factor_label", "output_label", "output_scale", "infeasible_mask"]
 
@@ -85,9 +88,12 @@ def _slug(text: str) -> str:
 
 
 def factor_label(factor) -> str:
-    """``"cone.half_angle_deg"`` -> ``"cone.half_angle_deg [deg]"`` (the factor's label when it has one)."""
+    """``"cone.half_angle_deg"`` -> ``"cone.half_angle_deg [deg]"`` (the factor's label when it has one).
+
+    The unit is written as read (``torque_springs.linear_rate_N_m`` -> ``[N/m]``).
+    """
     unit = split_suffix(factor.key.rsplit(".", 1)[-1])[1]
-    return plain_text(f"{factor.name} [{unit}]" if unit else factor.name)
+    return plain_text(f"{factor.name} [{unit_label(unit)}]" if unit else factor.name)
 
 
 def output_scale(output: str) -> float:
@@ -430,12 +436,42 @@ def _pareto_figures(result, pareto) -> list[StudyFigure]:
     return [StudyFigure("pareto_front", plain_text(f"Pareto front: {what}"), caption, figure)]
 
 
+def _engagement_figures(spec, engagement) -> list[StudyFigure]:
+    """The engagement map with the energy criterion (seed 002 Fig. 25) when the study has one (studies.engagement)."""
+    if engagement is None:
+        return []
+    factor = next(f for f in spec.factor if f.key == engagement["factor"])
+    levels = engagement["levels"]
+    criteria = {
+        label: [(level["value"], level[name]) for level in levels if name in level]
+        for label, name in (
+            ("energy criterion, eqs. 1-3", "energy_criterion_rpm"),
+            ("eqs. 1-3 with the face friction", "energy_criterion_with_friction_rpm"),
+        )
+    }
+    brackets = [
+        (level["value"], level["highest_not_engaged"], level["lowest_engaged"])
+        for level in levels
+        if level.get("estimate_rpm") is not None
+    ]
+    figure = plot_minimum_speed(
+        engagement["points"], {k: v for k, v in criteria.items() if v}, None, brackets, factor_label(factor)
+    )
+    caption = (
+        "Circles: runs that locked up; crosses: runs the torque springs held. Bars: the bracket of the minimum "
+        "engagement speed difference per level (from the highest speed that did not engage to the lowest from "
+        "which every faster run engaged); lines: the energy criterion of seed 002 eqs. 1-3, ideal and with the "
+        "prong's face friction over the opening angle booked as a loss."
+    )
+    return [StudyFigure("engagement_map", plain_text("Minimum engagement speed"), caption, figure)]
+
+
 def study_figures(result) -> list[StudyFigure]:
     """Every figure of a finished study, in the order the report shows them (see the module docstring)."""
     spec, found = result.study.spec, result.analysis
     method = spec.design.method
     if method == "grid":
-        return _grid_figures(spec, found["grid"])
+        return _grid_figures(spec, found["grid"]) + _engagement_figures(spec, found.get("engagement"))
     if method == "one_at_a_time":
         return _one_at_a_time_figures(spec, found["one_at_a_time"])
     if method == "sobol" and "indices" in found["sobol"]:

@@ -24,7 +24,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 from ..report.files import atomic_write, save_figure
-from ..report.html_blocks import STYLE, ReportFigure, figure_html, num, table
+from ..report.html_blocks import STYLE, ReportFigure, figure_html, num, signed, table
 from ..report.run_figures import DPI
 from .figures import factor_label, infeasible_mask, output_label, output_scale, study_figures
 from .store import STUDY_FILE
@@ -427,7 +427,50 @@ def _grid_tables(result) -> str:
             if replicated:
                 row.append(num(entry.get("standard_error"), scale))
         rows.append(row)
-    return _scroll(table(head, rows))
+    return _scroll(table(head, rows)) + _engagement_table(result)
+
+
+def _engagement_table(result) -> str:
+    """The minimum engagement speed per level beside the energy criterion (studies.engagement), if any."""
+    engagement = result.analysis.get("engagement")
+    if engagement is None:
+        return ""
+    factor = next(f for f in result.study.spec.factor if f.key == engagement["factor"])
+    head = [
+        html.escape(factor_label(factor)),
+        "highest not engaged [rpm]",
+        "lowest engaged [rpm]",
+        "estimate [rpm]",
+        "eqs. 1-3 [rpm]",
+        "deviation",
+        "eqs. 1-3 with face friction [rpm]",
+        "deviation",
+    ]
+    rows = [
+        [
+            num(level["value"]),
+            num(level.get("highest_not_engaged")),
+            num(level.get("lowest_engaged")) if level["monotonic"] else (f"{num(level['lowest_engaged'])[0]} *", "num"),
+            num(level.get("estimate_rpm")),
+            num(level.get("energy_criterion_rpm")),
+            (signed(_percent(level.get("deviation_from_energy_criterion"))), "num"),
+            num(level.get("energy_criterion_with_friction_rpm")),
+            (signed(_percent(level.get("deviation_from_energy_criterion_with_friction"))), "num"),
+        ]
+        for level in engagement["levels"]
+    ]
+    intro = (
+        "<h3>Minimum engagement speed</h3><p>Per level, the speed difference from which every faster run "
+        "engaged, bracketed by the grid's speed levels, beside the energy criterion of seed 002 eqs. 1-3 "
+        "(ideal: the torque springs absorb the relative kinetic energy; with the friction of the prong on "
+        "the dog gear's face over the opening angle booked as a loss). The estimate is the middle of the bracket; "
+        "refine the speed levels for a sharper threshold. * a slower run engaged as well (an alignment effect).</p>"
+    )
+    return intro + _scroll(table(head, rows))
+
+
+def _percent(fraction):
+    return None if fraction is None else 100.0 * fraction
 
 
 def _sample_tables(result) -> str:

@@ -21,6 +21,7 @@ from ..cases.scenario_set import SCENARIO_KEYS, scenario_overrides
 from ..models import BUILDERS
 from . import analysis
 from .designs import DesignPoint, design_points, nominal_values
+from .engagement import engagement_thresholds
 from .engine import Engine, EngineStats
 from .evaluators import CaseEvaluator, FunctionEvaluator, point_case_data
 from .optimisation import optimise, pareto_front
@@ -228,6 +229,9 @@ class StudyResult:
             self.analysis["one_at_a_time"] = analysis.one_at_a_time(spec, table)
         elif method == "grid":
             self.analysis["grid"] = analysis.replicate_means(spec, table)
+            thresholds = engagement_thresholds(spec, table, self.study.base_data)
+            if thresholds is not None:
+                self.analysis["engagement"] = thresholds
         elif method == "optimisation":
             self.analysis["pareto"] = pareto_front(spec, table, self.base_outputs, self.references)
         return self.analysis

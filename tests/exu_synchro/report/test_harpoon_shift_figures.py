@@ -36,8 +36,12 @@ def test_the_overlay_starts_every_run_at_its_guide_ring_contact(results, tmp_pat
 
 def test_the_minimum_speed_map_marks_engaged_and_not_engaged_runs(tmp_path):
     points = [(1024.0, 20.0, False), (1024.0, 60.0, True), (4000.0, 60.0, False), (4000.0, 90.0, True)]
-    figure = plot_minimum_speed(points, [(1024.0, 30.5), (4000.0, 60.2)], tmp_path / "map.png")
-    engaged, failed, criterion = figure.axes[0].get_lines()
+    criteria = {"eqs. 1-3": [(1024.0, 30.5), (4000.0, 60.2)], "with friction": [(1024.0, 39.8), (4000.0, 64.0)]}
+    thresholds = [(1024.0, 20.0, 60.0), (4000.0, 60.0, 90.0)]
+    figure = plot_minimum_speed(points, criteria, tmp_path / "map.png", thresholds)
+    engaged, failed, ideal, with_friction, *brackets = figure.axes[0].get_lines()
     assert list(engaged.get_ydata()) == [60.0, 90.0]
     assert list(failed.get_ydata()) == [20.0, 60.0]
-    assert len(criterion.get_xdata()) == 2
+    assert list(with_friction.get_ydata()) == [39.8, 64.0]
+    assert [list(bracket.get_ydata()) for bracket in brackets] == [[20.0, 60.0], [60.0, 90.0]]
+    assert (tmp_path / "map.png").stat().st_size > 10_000
