@@ -13,6 +13,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("exu_synchro", "cam_fem")
 #: exu_synchro's layers, lowest first: a module may import from its own layer and the ones before it
 LAYERS = (
+    "lazy",
     "units",
     "physics",
     "cases",

@@ -4,7 +4,7 @@ The names below are imported on first use (PEP 562): validating a case imports
 the schema of its own kind only (:data:`~exu_synchro.cases.loader.SCHEMAS`).
 """
 
-import importlib
+from ..lazy import lazy_exports
 
 #: public name -> the module that defines it
 _EXPORTS = {
@@ -31,13 +31,4 @@ _EXPORTS = {
 __all__ = list(_EXPORTS)
 
 
-def __getattr__(name: str):
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_EXPORTS[name], __name__), name)
-    globals()[name] = value  # found directly from now on
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
