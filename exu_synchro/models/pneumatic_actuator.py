@@ -27,6 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.integrate import trapezoid
 
 from ..cases.pneumatics import PneumaticActuator
 from ..physics import pneumatics
@@ -216,12 +217,12 @@ class PneumaticDrive:
         travel, speed, pressure, volume = self._chamber(q, v)
         flow = self.mass_flow(t, pressure)
         volume_rate = cylinder.area * speed
-        enthalpy = _integral(t, pneumatics.AIR.cp * cylinder.supply_temperature * flow)
-        work = _integral(t, pressure * volume_rate)
+        enthalpy = float(trapezoid(pneumatics.AIR.cp * cylinder.supply_temperature * flow, t))
+        work = float(trapezoid(pressure * volume_rate, t))
         heat_rate = pneumatics.heat_to_walls_rate(
             pressure, volume_rate, flow, cylinder.supply_temperature, cylinder.exponent
         )
-        heat = _integral(t, heat_rate)
+        heat = float(trapezoid(heat_rate, t))
         energy = pneumatics.internal_energy(pressure, volume)
         change = float(energy[-1] - energy[0])
         return {
@@ -281,8 +282,3 @@ class _Cylinder:
             seal_speed=actuator.seal_regularization_speed,
             viscous_friction=actuator.viscous_friction,
         )
-
-
-def _integral(t, rate) -> float:
-    """Trapezoidal integral of ``rate`` over the samples ``t``."""
-    return float(np.sum(0.5 * np.diff(t) * (rate[1:] + rate[:-1])))

@@ -20,6 +20,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..cases import parse_case
 from ..cases.overrides import apply_overrides
 from ..cases.scenario_set import scenario_overrides
@@ -101,12 +103,10 @@ class ScenarioEvaluator:
             sorted(warnings),
         )
         if status == "ok":
-            total = sum(scenario.weight for scenario in self.scenarios)
+            weights = [scenario.weight for scenario in self.scenarios]
             for measure in self.measures:
-                weighted = (
-                    scenario.weight * values[scenario_column(scenario.name, measure)] for scenario in self.scenarios
-                )
-                row[measure] = sum(weighted) / total
+                per_scenario = [values[scenario_column(scenario.name, measure)] for scenario in self.scenarios]
+                row[measure] = float(np.average(per_scenario, weights=weights))
             row.update(values)
         return row
 
