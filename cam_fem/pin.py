@@ -63,7 +63,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from . import timoshenko
 from .flank_laws import FlankLaw, HertzLineFlankLaw, HertzPointFlankLaw, LinearFlankLaw
@@ -462,7 +461,8 @@ class PinModel:
         kf[self.w_dofs] = self.foundation_stiffness
         rhs = np.asarray(force_vector, dtype=float) + kf * s
         if sparse:
-            import scipy.sparse.linalg as spla  # see _solve_symmetric
+            import scipy.sparse as sp  # see _solve_symmetric
+            import scipy.sparse.linalg as spla
 
             A = sp.csc_matrix(self.K) + sp.diags(kf, format="csc")
             return spla.spsolve(A, rhs)

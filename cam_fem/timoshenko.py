@@ -53,7 +53,6 @@ Global DOF ordering of an assembled mesh with nodes ``0..n-1``:
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 __all__ = [
     "shear_parameter",
@@ -196,13 +195,17 @@ def assemble(node_x, E, G, rho, area, inertia, kappa, sparse=False):
         cols.append(cc.ravel())
         mv.append(me.ravel())
         kv.append(kk.ravel())
-    rows = np.concatenate(rows)
-    cols = np.concatenate(cols)
-    M = sp.coo_matrix((np.concatenate(mv), (rows, cols)), shape=(ndof, ndof)).tocsr()
-    K = sp.coo_matrix((np.concatenate(kv), (rows, cols)), shape=(ndof, ndof)).tocsr()
+    rows, cols = np.concatenate(rows), np.concatenate(cols)
+    mass, stiffness = np.concatenate(mv), np.concatenate(kv)
     if sparse:
-        return M, K
-    return M.toarray(), K.toarray()
+        import scipy.sparse as sp  # here, not at the top: a dense model (every dynamic run) needs no scipy.sparse
+
+        return tuple(sp.coo_matrix((v, (rows, cols)), shape=(ndof, ndof)).tocsr() for v in (mass, stiffness))
+    M, K = np.zeros((ndof, ndof)), np.zeros((ndof, ndof))
+    # the entries of a node shared by two elements add up, in element order (as a COO -> CSR conversion sums them)
+    np.add.at(M, (rows, cols), mass)
+    np.add.at(K, (rows, cols), stiffness)
+    return M, K
 
 
 def dof_index(node: int, component: str) -> int:
@@ -234,7 +237,7 @@ def free_dofs(n_dof: int, fixed) -> np.ndarray:
 def reduce(matrix_or_vector, free):
     """Restrict a global matrix (rows and columns) or vector to ``free`` DOFs."""
     a = matrix_or_vector
-    if sp.issparse(a):
+    if not isinstance(a, np.ndarray) and hasattr(a, "tocsr"):  # a scipy.sparse matrix
         return a.tocsr()[free][:, free]
     a = np.asarray(a)
     if a.ndim == 1:

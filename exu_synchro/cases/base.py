@@ -18,10 +18,8 @@ the same way (docs/parameter_sets.md).
 from __future__ import annotations
 
 import difflib
-import importlib
 import re
 import reprlib
-from collections.abc import Mapping
 from functools import cache
 from typing import Any, Literal, get_args, get_origin
 
@@ -40,7 +38,6 @@ __all__ = [
     "toml_type",
     "did_you_mean",
     "UPDATED",
-    "LazyRegistry",
 ]
 
 #: longest quoted input value in a message
@@ -355,33 +352,3 @@ def _merge_unit_mistakes(problems):
     meant = {twin for *_, twin in problems if twin is not None}
     return [(path, reason) for path, kind, reason, _ in problems if not (kind == "missing" and path in meant)]
 
-
-class LazyRegistry(Mapping):
-    """A registry ``key -> object`` whose objects are imported on first use: ``{key: "module:name"}``.
-
-    The keys are known at once (membership, iteration, the error message that
-    lists them); ``registry[key]`` imports ``module`` (relative to ``package``)
-    the first time, so validating a case imports the schema of its own kind only.
-
-    Parameters
-    ----------
-    package : str
-        The package the module paths are relative to (``__package__``).
-    paths : dict of str -> str
-        ``key -> "module:name"``, e.g. ``{"gearshift": "gearshift:GearshiftCase"}``.
-    """
-
-    def __init__(self, package: str, paths: dict[str, str]):
-        self._package, self._paths, self._loaded = package, dict(paths), {}
-
-    def __getitem__(self, key: str):
-        if key not in self._loaded:
-            module, _, name = self._paths[key].partition(":")
-            self._loaded[key] = getattr(importlib.import_module(f".{module}", self._package), name)
-        return self._loaded[key]
-
-    def __iter__(self):
-        return iter(self._paths)
-
-    def __len__(self) -> int:
-        return len(self._paths)

@@ -22,7 +22,8 @@ import tomllib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .base import CaseError, CaseModel, LazyRegistry, echo, toml_type, validated
+from ..lazy import LazyRegistry
+from .base import CaseError, CaseModel, echo, toml_type, validated
 from .limits import MAX_FILE_BYTES
 from .overrides import OverrideError, apply_overrides, merged, without
 
@@ -43,7 +44,7 @@ __all__ = [
 #: longest ``extends`` chain, the file itself included: a base, a variant of it and a few more levels
 MAX_EXTENDS_DEPTH = 8
 
-#: case kind -> its schema (imported when a case of that kind is first read: :class:`~.base.LazyRegistry`)
+#: case kind -> its schema (imported when a case of that kind is first read: :class:`~exu_synchro.lazy.LazyRegistry`)
 SCHEMAS = LazyRegistry(
     __package__,
     {

@@ -1,24 +1,26 @@
 """Case -> phase model: the plain descriptions the solvers consume.
 
-:data:`BUILDERS` maps a case kind to its builder; a gearshift's synchronizer
+:data:`BUILDERS` maps a case kind to its builder, imported when a case of
+that kind is first built (:class:`~exu_synchro.lazy.LazyRegistry`: a run of one
+kind does not import the models of the others); a gearshift's synchronizer
 fidelity is chosen from :data:`exu_synchro.models.gearshift.FIDELITIES`.
 """
 
-from .gearshift import FIDELITIES, build_gearshift_model
-from .harpoon_shift import build_harpoon_shift_model
+from ..lazy import LazyRegistry
 from .phases import PhaseModel
-from .self_energizing import build_self_energizing_model
-from .synchronizer import build_synchronizer_model
 
-__all__ = ["BUILDERS", "FIDELITIES", "build_model", "PhaseModel"]
+__all__ = ["BUILDERS", "build_model", "PhaseModel"]
 
 #: case kind -> function(case) -> PhaseModel
-BUILDERS = {
-    "synchronizer": build_synchronizer_model,
-    "gearshift": build_gearshift_model,
-    "harpoon_shift": build_harpoon_shift_model,
-    "self_energizing": build_self_energizing_model,
-}
+BUILDERS = LazyRegistry(
+    __package__,
+    {
+        "synchronizer": "synchronizer:build_synchronizer_model",
+        "gearshift": "gearshift:build_gearshift_model",
+        "harpoon_shift": "harpoon_shift:build_harpoon_shift_model",
+        "self_energizing": "self_energizing:build_self_energizing_model",
+    },
+)
 
 
 def build_model(case) -> PhaseModel:

@@ -27,7 +27,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import trapezoid
 
 from ..cases.pneumatics import PneumaticActuator
 from ..physics import pneumatics
@@ -217,12 +216,12 @@ class PneumaticDrive:
         travel, speed, pressure, volume = self._chamber(q, v)
         flow = self.mass_flow(t, pressure)
         volume_rate = cylinder.area * speed
-        enthalpy = float(trapezoid(pneumatics.AIR.cp * cylinder.supply_temperature * flow, t))
-        work = float(trapezoid(pressure * volume_rate, t))
+        enthalpy = float(np.trapezoid(pneumatics.AIR.cp * cylinder.supply_temperature * flow, t))
+        work = float(np.trapezoid(pressure * volume_rate, t))
         heat_rate = pneumatics.heat_to_walls_rate(
             pressure, volume_rate, flow, cylinder.supply_temperature, cylinder.exponent
         )
-        heat = float(trapezoid(heat_rate, t))
+        heat = float(np.trapezoid(heat_rate, t))
         energy = pneumatics.internal_energy(pressure, volume)
         change = float(energy[-1] - energy[0])
         return {

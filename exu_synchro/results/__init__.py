@@ -6,13 +6,10 @@ result of a run that failed; :func:`read_timeseries` reads a written time
 series (CSV or Parquet) back into the DataFrame of ``result.to_dataframe()``.
 """
 
+from ..lazy import LazyRegistry
 from .failed import failed_result
-from .gearshift import gearshift_result
-from .harpoon_shift import harpoon_shift_result
 from .provenance import case_sha256
 from .result import GearshiftResult, PhaseInterval, RunSeries, ShiftResult, plain, trapezoid_integral
-from .self_energizing import self_energizing_result
-from .synchronizer import synchronizer_result
 from .tables import read_timeseries
 
 __all__ = [
@@ -28,10 +25,13 @@ __all__ = [
     "trapezoid_integral",
 ]
 
-#: case kind -> function(case, model, history) -> ShiftResult
-RESULTS = {
-    "synchronizer": synchronizer_result,
-    "gearshift": gearshift_result,
-    "harpoon_shift": harpoon_shift_result,
-    "self_energizing": self_energizing_result,
-}
+#: case kind -> function(case, model, history) -> ShiftResult (imported when a run of that kind ends)
+RESULTS = LazyRegistry(
+    __package__,
+    {
+        "synchronizer": "synchronizer:synchronizer_result",
+        "gearshift": "gearshift:gearshift_result",
+        "harpoon_shift": "harpoon_shift:harpoon_shift_result",
+        "self_energizing": "self_energizing:self_energizing_result",
+    },
+)

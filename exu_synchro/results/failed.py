@@ -7,20 +7,22 @@ that a run that fails still shows how far it got.
 
 from __future__ import annotations
 
+from ..lazy import LazyRegistry
 from ..solvers.history import FAILED_EVENT
-from .gearshift import gearshift_series
-from .result import PhaseInterval, ShiftResult, reported_series
-from .synchronizer import synchronizer_series
+from .result import PhaseInterval, ShiftResult
 
 __all__ = ["failed_result", "SERIES"]
 
-#: case kind -> function(model, history) -> RunSeries
-SERIES = {
-    "synchronizer": synchronizer_series,
-    "gearshift": gearshift_series,
-    "harpoon_shift": reported_series,
-    "self_energizing": reported_series,
-}
+#: case kind -> function(model, history) -> RunSeries (imported when a run of that kind fails)
+SERIES = LazyRegistry(
+    __package__,
+    {
+        "synchronizer": "synchronizer:synchronizer_series",
+        "gearshift": "gearshift:gearshift_series",
+        "harpoon_shift": "result:reported_series",
+        "self_energizing": "result:reported_series",
+    },
+)
 
 
 def failed_result(case, model, history, error, samples: int | None = None) -> ShiftResult:

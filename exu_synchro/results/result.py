@@ -249,11 +249,8 @@ class ShiftResult:
 
 
 def trapezoid_integral(values, t) -> float:
-    """Trapezoidal integral of sampled ``values`` over the times ``t`` (0 for fewer than two samples)."""
-    values, t = np.asarray(values, dtype=float), np.asarray(t, dtype=float)
-    if t.size < 2:
-        return 0.0
-    return float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(t)))
+    """Trapezoidal integral of sampled ``values`` over the times ``t`` as a float (0 for fewer than two samples)."""
+    return float(np.trapezoid(np.asarray(values, dtype=float), np.asarray(t, dtype=float)))
 
 
 @dataclass(repr=False)

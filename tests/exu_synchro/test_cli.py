@@ -185,6 +185,20 @@ def test_a_bad_case_file_is_reported_without_importing_the_engine(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+def test_a_shift_imports_its_own_kind_and_no_scipy(tmp_path):
+    """The kind tables are lazy (exu_synchro.lazy.LazyRegistry) and the pin's dense assembly needs no scipy.sparse."""
+    script = (
+        "import sys\n"
+        "from exu_synchro.cli import main\n"
+        f"code = main(['run', {str(CYCLOIDAL)!r}, '--out', {str(tmp_path / 'out')!r}, '--no-figures'])\n"
+        "others = ('harpoon_shift', 'self_energizing', 'synchronizer', 'pneumatic_actuator')\n"
+        "loaded = [m for m in sys.modules if m.split('.')[0] == 'scipy' or m.split('.')[-1] in others]\n"
+        "print(code, sorted(loaded))\n"
+    )
+    finished = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert finished.stdout.split("\n")[-2] == "0 []", finished.stdout + finished.stderr
+
+
 def test_the_public_names_are_imported_on_first_use():
     import exu_synchro
 

@@ -75,7 +75,7 @@ def test_a_non_finite_series_is_refused(case_data, monkeypatch):
         result.series["shift_force"] = np.where(result.time > 0.05, np.nan, result.series["shift_force"])
         return result
 
-    monkeypatch.setitem(simulation_module.RESULTS, "synchronizer", poisoned)
+    monkeypatch.setattr(simulation_module, "RESULTS", {**results, "synchronizer": poisoned})
     with pytest.raises(SimulationError, match="shift_force is not finite") as failure:
         simulate(_case(case_data("generic_synchronizer")))
     assert failure.value.time == pytest.approx(0.05, abs=1e-3)
