@@ -155,6 +155,25 @@ def test_the_energy_criterion_brackets_the_simulated_threshold():
     assert above.metrics["engaged"]
 
 
+@pytest.mark.parametrize("rate", [1024.0, 2500.0, 4000.0, 8000.0])
+def test_without_the_face_friction_the_rig_engages_where_the_ideal_energy_criterion_says(rate):
+    """Seed eqs. 1-3 are the lossless balance: with the prong's face friction off, the threshold is theirs.
+
+    Measured by bisection (8 steps): 30.2 / 46.7 / 58.7 / 88.5 rpm against the criterion's
+    30.5 / 47.6 / 60.2 / 85.2 rpm (-0.8 / -2.0 / -2.5 / +3.9 %: the remaining losses are the
+    coupling and contact damping, the guide ring's own inertia is not in the criterion). 7 %
+    either side brackets that spread.
+    """
+    case = load_case(RIG, {"torque_springs.linear_rate_N_m": rate, "geometry.face_friction": 0.0})
+    criterion = energy_criterion(case)
+    ideal = criterion["minimum_speed_difference_rpm"]
+    assert criterion["minimum_speed_difference_with_friction_rpm"] == pytest.approx(ideal, rel=1e-12)
+    below = simulate(case.updated({"initial.sleeve_speed_rpm": 0.93 * ideal}), "exudyn")
+    above = simulate(case.updated({"initial.sleeve_speed_rpm": 1.07 * ideal}), "exudyn")
+    assert not below.metrics["engaged"]
+    assert above.metrics["engaged"]
+
+
 def test_oscillation_reads_a_sine():
     t = np.linspace(0.0, 0.1, 5001)
     measured = oscillation(t, 2.0 + 3.0 * t + 0.5 * np.sin(2 * math.pi * 123.8 * t))
