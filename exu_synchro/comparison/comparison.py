@@ -48,16 +48,19 @@ from ..report.outputs import comparison_folder, write_outputs
 from ..results import plain
 from ..results.wear import GROOVE_BIN_DEG, TrackWear, accumulate_duty_cycle
 from ..simulation import simulate
-from .metrics import case_metrics, seed_003_check
+from .metrics import GEAR_CHANGE_DEFINITIONS, case_metrics, seed_003_check
 from .runner import RunOutcome, RunTask, run_with_followers
 from .store import RunStore, fingerprint
 from .verdicts import (
     DUTY_CYCLE_METRICS,
+    GEAR_CHANGE_METRICS,
     MEASURED_INTEGRATOR_SPREAD,
     TIE_TOLERANCE,
+    TORQUE_GAP_TOTAL,
     VERDICT_METRICS,
     integrator_spread,
     metric_differences,
+    verdict_metrics,
     verdicts,
 )
 
@@ -127,6 +130,7 @@ def _prepare(paths: Sequence, integrator: str) -> tuple[list[RunOutcome], list[R
     """Validate the case files here (bad input never reaches a worker); tasks for the good ones."""
     outcomes, tasks = [], []
     names: dict[str, str] = {}
+    first = None  # the first valid case: whole gear changes are compared only with each other
     for path in paths:
         source = str(path)
         try:
@@ -138,6 +142,9 @@ def _prepare(paths: Sequence, integrator: str) -> tuple[list[RunOutcome], list[R
                 raise CaseError(source, [("kind", "a duty cycle is not a case to compare; pass it with --duty-cycle")])
             if case.name in names:
                 raise CaseError(source, [("name", f"case name {case.name!r} is already used by {names[case.name]}")])
+            first = first or (case.kind, source)
+            if (case.kind == "gear_change") != (first[0] == "gear_change"):
+                raise CaseError(source, [("kind", _mixed_kinds(case.kind, *first))])
         except CaseError as error:
             outcomes.append(RunOutcome(Path(path).stem, source, "bad input", str(error)))
             continue
@@ -145,6 +152,18 @@ def _prepare(paths: Sequence, integrator: str) -> tuple[list[RunOutcome], list[R
         outcomes.append(RunOutcome(case.name, source, "pending"))
         tasks.append(RunTask(case.name, source, case_data, integrator))
     return outcomes, tasks
+
+
+def _mixed_kinds(kind: str, first_kind: str, first_source: str) -> str:
+    """Why a whole gear change and a case of another kind are not compared."""
+    if kind == "gear_change":
+        pair = f"this whole gear change (kind gear_change) is not compared with the {first_kind} case {first_source}"
+    else:
+        pair = f"this {kind} case is not compared with the whole gear change (kind gear_change) {first_source}"
+    return (
+        f"{pair}: a change has its own quantities (torque gap and its parts, pull-out force, both strokes); "
+        "compare gear_change cases with each other"
+    )
 
 
 def _followers(tasks: Sequence[RunTask], schedule: DutyCycle | None) -> dict[int, list[RunTask]]:
@@ -209,7 +228,10 @@ def report_metric_keys() -> list[str]:
     engineering quantities)."""
     from ..report.engineering import QUANTITIES
 
-    return [spec.key for spec in VERDICT_METRICS + DUTY_CYCLE_METRICS] + list(QUANTITIES)
+    specs = dict.fromkeys(
+        spec.key for spec in VERDICT_METRICS + DUTY_CYCLE_METRICS + GEAR_CHANGE_METRICS + (TORQUE_GAP_TOTAL,)
+    )
+    return list(specs) + list(QUANTITIES)
 
 
 def compare_cases(
@@ -343,7 +365,7 @@ def _comparison_data(comparison: Comparison, schedule: DutyCycle | None, integra
             if not run.ok
         ],
         "differences": metric_differences(cases, reference) if reference else {},
-        "verdict": verdicts(cases, VERDICT_METRICS + DUTY_CYCLE_METRICS, spread=_spread_of(cases)),
+        "verdict": verdicts(cases, verdict_metrics(cases), spread=_spread_of(cases)),
         "seed_003": seed_003_check(cases),
         "definitions": {
             "wear": "Reye wear c_w f integral(p v dt) with c_w = 1 (cam_fem.wear, seed 003 eqs. 31-33); "
@@ -372,6 +394,8 @@ def _comparison_data(comparison: Comparison, schedule: DutyCycle | None, integra
             "units": "SI (times in s, forces in N, speeds in m/s, work in J) except phase_durations_ms",
         },
     }
+    if any(metrics["kind"] == "gear_change" for metrics in cases.values()):
+        data["definitions"].update(GEAR_CHANGE_DEFINITIONS)
     if duty is not None:
         data["duty_cycle"] = duty
     return plain(data)

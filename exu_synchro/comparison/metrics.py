@@ -2,20 +2,37 @@
 
 The metrics are SI (times in s, forces in N, speeds in m/s, work in J)
 except ``phase_durations_ms``; the wear measures are those of
-:mod:`exu_synchro.results.wear`.
+:mod:`exu_synchro.results.wear`. A whole gear change (kind ``gear_change``)
+has its own: the run's quantities of :mod:`exu_synchro.gear_change.result`
+(the largest over the changes, and the ``_total`` sums), the per-change table
+and the wear of every groove flank (:data:`GEAR_CHANGE_DEFINITIONS`).
 """
 
 from __future__ import annotations
 
+from ..gear_change.result import RUN_QUANTITIES, change_quantities
 from ..models.gearshift import GROOVE_KINEMATICS_UNITS
-from .verdicts import percent
+from .verdicts import PER_CHANGE_GAP, percent
 
-__all__ = ["case_metrics", "CAM_DRIVE_METRICS", "GROOVE_KINEMATICS", "seed_003_check"]
+__all__ = ["case_metrics", "CAM_DRIVE_METRICS", "GROOVE_KINEMATICS", "GEAR_CHANGE_DEFINITIONS", "seed_003_check"]
+
+#: what comparison.json's definitions add for whole gear changes
+GEAR_CHANGE_DEFINITIONS = {
+    "torque_gap": "clutch command to clutch closed again; its parts (disengagement, neutral, free push, "
+    "synchronization, meshing, clutch closing) add up to it (docs/barrel_cam.md)",
+    "gear_change run quantities": "a run of several changes gives the largest value over its changes (the worst "
+    "change); the _total keys are sums over the changes; per change: changes and torque_gap[a->b]",
+    "flank_wear": "Reye friction work on the pin with wear constant 1, per groove and flank (plus: pushes the pin "
+    "towards +x), summed over the changes; only ratios between cases are physical",
+    "cam_work": "integral of cam torque x cam speed over both strokes of a change",
+}
 
 
 def case_metrics(result) -> dict[str, object]:
     """The comparison metrics of one result (SI units; wear as in the module docstring)."""
     m = result.metrics
+    if result.kind == "gear_change":
+        return _gear_change_metrics(m)
     metrics: dict[str, object] = {
         "kind": result.kind,
         "shift_time": float(m["shift_time"]),
@@ -44,6 +61,23 @@ def case_metrics(result) -> dict[str, object]:
         metrics.update({key: m[key] for key in GROOVE_KINEMATICS if key in m})
         metrics.update({key: m[key] for key in ("cam_drive",) + CAM_DRIVE_METRICS if key in m})
         metrics.update(result.wear.measures())
+    return metrics
+
+
+def _gear_change_metrics(m: dict) -> dict[str, object]:
+    """A whole gear change's metrics: the run's quantities, totals, flank wear, the per-change table."""
+    changes = [{"change": change["change"], **change_quantities(change)} for change in m["changes"]]
+    metrics: dict[str, object] = {
+        "kind": "gear_change",
+        "profile": m["rise_law"],
+        "shift": "->".join(str(gear) for gear in m["sequence"]),
+        **{key: m[key] for key in RUN_QUANTITIES},
+        **{key: m[key] for key in ("torque_gap_total", "cam_work_total", "flank_wear_total", "flank_wear")},
+        "changes": changes,
+        "wall_time": float(m["wall_time"]),
+    }
+    if len(changes) > 1:
+        metrics.update({PER_CHANGE_GAP.format(change["change"]): change["torque_gap"] for change in changes})
     return metrics
 
 

@@ -31,7 +31,7 @@ from multiprocessing.connection import wait
 from pathlib import Path
 
 from ..cases import CaseError, load_case, parse_case
-from ..simulation import simulate
+from ..gear_change.any_case import run_case
 from ..solvers import SimulationError
 from .store import RunStore
 
@@ -51,7 +51,7 @@ class RunOutcome:
     status : {"ok", "bad input", "failed"}
     message : str
         Why it is not ok (one line per problem).
-    result : ShiftResult or None
+    result : ShiftResult, GearChangeRecord or None
     warnings : list of str
         Warnings the run emitted (re-issued in the calling process).
     reused : bool
@@ -87,13 +87,13 @@ class RunTask:
 
 
 def run_task(task: RunTask) -> RunOutcome:
-    """Worker: validate and simulate one case; never raises (the outcome says what happened)."""
+    """Worker: validate and run one case of any kind (:func:`~exu_synchro.gear_change.any_case.run_case`); never
+    raises (the outcome says what happened)."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
             case = parse_case(task.data, task.source) if task.data is not None else load_case(task.source)
-            result = simulate(case, task.integrator)
-            result.history = None  # raw integrator state: large, and not needed by the report
+            result = run_case(case, task.integrator)
         except CaseError as error:
             return RunOutcome(task.label, task.source, "bad input", str(error))
         except SimulationError as error:

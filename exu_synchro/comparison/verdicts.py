@@ -37,6 +37,9 @@ __all__ = [
     "MetricSpec",
     "VERDICT_METRICS",
     "DUTY_CYCLE_METRICS",
+    "GEAR_CHANGE_METRICS",
+    "TORQUE_GAP_TOTAL",
+    "verdict_metrics",
     "metric_differences",
     "verdicts",
     "integrator_spread",
@@ -86,6 +89,48 @@ DUTY_CYCLE_METRICS = (
     MetricSpec("duty_cycle_pin_peak", "duty cycle: peak pin wear (worst gear)", "c_w", 1.0, "lower"),
     MetricSpec("duty_cycle_groove_peak", "duty cycle: peak groove wear (worst gear)", "c_w/deg", 1.0, "lower"),
 )
+
+
+#: the verdict rows of whole gear changes (kind ``gear_change``; for a run of several changes each is the
+#: largest over its changes, the ``_total`` rows the sums: :mod:`exu_synchro.gear_change.result`)
+GEAR_CHANGE_METRICS = (
+    MetricSpec("torque_gap", "torque gap (clutch command to clutch closed)", "ms", 1e3, "lower"),
+    MetricSpec("disengagement_duration", "gap part: disengagement (to out of gear)", "ms", 1e3, "lower"),
+    MetricSpec("neutral_duration", "gap part: neutral and hand-over", "ms", 1e3, "lower"),
+    MetricSpec("free_push_duration", "gap part: free push (to ring contact)", "ms", 1e3, "lower"),
+    MetricSpec("synchronization_duration", "gap part: synchronization", "ms", 1e3, "lower"),
+    MetricSpec("meshing_duration", "gap part: meshing", "ms", 1e3, "lower"),
+    MetricSpec("clutch_closing_duration", "gap part: clutch closing", "ms", 1e3, "lower"),
+    MetricSpec("pull_out_force", "pull-out force at the release", "N", 1.0, "lower"),
+    MetricSpec("peak_pull_force", "peak fork pull (disengaging stroke)", "N", 1.0, "lower"),
+    # the disengaging stroke's peak is a strike of the unloaded pin in its backlash, barely converged in the step:
+    # 275 N at 0.01 ms, 262 N at 0.0025 ms on the constant-speed 2->3 change (docs/barrel_cam.md section 4), 5 %
+    MetricSpec("peak_pin_force_out", "peak pin force, disengaging stroke", "N", 1.0, "lower", 0.05),
+    MetricSpec("peak_pin_force_in", "peak pin force, engaging stroke", "N", 1.0, "lower"),
+    MetricSpec("peak_flank_force", "peak groove flank force", "N", 1.0, "lower"),
+    MetricSpec("peak_cam_torque", "peak cam torque (sizes the motor)", "N m", 1.0, "lower"),
+    MetricSpec("cam_work", "cam work of a change (both strokes)", "J", 1.0, "lower"),
+    MetricSpec("peak_flank_wear", "flank wear of the most worn flank", "c_w", 1.0, "lower"),
+    MetricSpec("flank_wear_total", "flank wear, all flanks and changes", "c_w", 1.0, "lower"),
+)
+#: the verdict row of the torque gaps of a run's changes added up (cases of several changes only)
+TORQUE_GAP_TOTAL = MetricSpec("torque_gap_total", "torque gap, sum over the changes", "ms", 1e3, "lower")
+#: the comparison key of one change's torque gap in a run of several (``torque_gap[1->2]``)
+PER_CHANGE_GAP = "torque_gap[{}]"
+
+
+def verdict_metrics(metrics: dict[str, dict[str, object]]) -> tuple[MetricSpec, ...]:
+    """The rows of the verdict of these cases: whole changes' (with the total and a row per change when a case
+    has several) when any case is a gear change, else the single strokes' and the duty cycle's."""
+    if not any(m.get("kind") == "gear_change" for m in metrics.values()):
+        return VERDICT_METRICS + DUTY_CYCLE_METRICS
+    changes = dict.fromkeys(
+        change["change"] for m in metrics.values() if len(m.get("changes", ())) > 1 for change in m["changes"]
+    )
+    per_change = tuple(
+        MetricSpec(PER_CHANGE_GAP.format(label), f"torque gap of {label}", "ms", 1e3, "lower") for label in changes
+    )
+    return GEAR_CHANGE_METRICS + ((TORQUE_GAP_TOTAL, *per_change) if changes else ())
 
 
 def _scalar(value) -> bool:

@@ -15,10 +15,6 @@ __all__ = ["drum_figure", "timeline_figure", "save_figures", "FIGURES"]
 FIGURES = {"drum": "drum.png", "timeline": "timeline.png"}
 
 
-def _cam_direction(run) -> float:
-    return 1.0 if run.new > run.old else -1.0
-
-
 def drum_figure(result):
     """The unrolled drum: every groove's sleeve position over the cam angle (gear positions marked), with the
     simulated sleeve positions over the cam angle (left) and over time (right)."""
@@ -40,9 +36,8 @@ def drum_figure(result):
             for stroke in run.strokes:
                 if stroke.drum_stroke.groove != g:
                     continue
-                cam = stroke.drum_stroke.start + _cam_direction(run) * stroke.series["cam_angle"]
                 position = stroke.sleeve_position() * 1e3
-                left.plot(np.degrees(cam), position, lw=1.0)
+                left.plot(np.degrees(stroke.drum_angle(run.cam_direction)), position, lw=1.0)
                 right.plot(stroke.time * 1e3 + _offset(result, run), position, lw=1.0, label=run.label)
         left.set_ylabel(f"groove {groove.name}\nsleeve [mm]")
         right.set_ylabel("sleeve [mm]")

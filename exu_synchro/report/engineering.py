@@ -34,7 +34,16 @@ import numpy as np
 
 from .settings import ReportSettings
 
-__all__ = ["QUANTITIES", "Quantity", "slip_speed", "friction_power", "engineering_quantities", "recommend", "passes"]
+__all__ = [
+    "QUANTITIES",
+    "Quantity",
+    "GEAR_CHANGE_WEIGHTS",
+    "slip_speed",
+    "friction_power",
+    "engineering_quantities",
+    "recommend",
+    "passes",
+]
 
 
 @dataclass(frozen=True)
@@ -54,6 +63,17 @@ QUANTITIES = {
     "cone_temperature_rise": Quantity("cone flash temperature rise", "K", "lower"),
     "cone_wear_depth": Quantity("cone wear depth per shift", "um", "lower"),
     "cone_life_shifts": Quantity("cone life (shifts to the wear limit)", "shifts", "higher"),
+}
+
+
+#: the recommendation rule of whole gear changes when the report settings give no ``[report.weights]`` (the
+#: default rule weighs a single stroke's metrics, which a gear change has not): the headlines of a change
+GEAR_CHANGE_WEIGHTS = {
+    "torque_gap": 1.0,
+    "pull_out_force": 1.0,
+    "peak_pin_force_in": 1.0,
+    "peak_cam_torque": 1.0,
+    "peak_flank_wear": 1.0,
 }
 
 

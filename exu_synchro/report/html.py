@@ -9,8 +9,11 @@ parameters that differ (the rest folded), the phase timeline, time histories,
 slip speed and shift force with the meshing zoomed, the groove laws' s-v-a-j,
 the engineering quantities against the targets, the pin-load heat map, the
 wear maps, the duty cycle, the verdict table, failed cases, definitions and
-references. Without figures (``--no-figures``) the page keeps its tables and
-says at the top that the figures were skipped.
+references. Whole gear changes (kind ``gear_change``) have their own section
+instead of the phase timeline: the per-change table, the flank wear, the torque
+gap's parts, the pin force of every stroke and the unrolled drums. Without
+figures (``--no-figures``) the page keeps its tables and says at the top that
+the figures were skipped.
 """
 
 from __future__ import annotations
@@ -23,8 +26,8 @@ import jinja2
 from markupsafe import Markup
 
 from . import comparison_figures as plots
+from . import gear_change_figures, review_figures
 from . import html_sections as sections
-from . import review_figures
 from .figure_worker import draw_in_parallel
 from .files import atomic_write
 from .html_blocks import STYLE, Folded, ReportFigure, Table
@@ -120,16 +123,22 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
             "in it, the fork, the sleeve, the synchronizer ring and the dog teeth of sleeve and gear.",
             review_figures.mechanism_schematic,
         )
-    save(
-        "phase_timeline",
-        "Phase timeline",
-        "Phases of every case on one time axis; triangles mark the "
-        "dog-teeth strikes, the number at the right is the shift time.",
-        plots.phase_timeline,
-        results,
-        labels,
-    )
-    for kind in dict.fromkeys(result.kind for result in results):
+    # a whole gear change has no phases of its own: its strokes' timeline is drawn as the torque gap's parts
+    changes = {result.name: result.figure_data for result in results if result.kind == "gear_change"}
+    phased = [result for result in results if result.kind != "gear_change"]
+    if phased:
+        save(
+            "phase_timeline",
+            "Phase timeline",
+            "Phases of every case on one time axis; triangles mark the "
+            "dog-teeth strikes, the number at the right is the shift time.",
+            plots.phase_timeline,
+            phased,
+            labels,
+        )
+    if changes:
+        _gear_change_figures(save, changes, labels, colours)
+    for kind in dict.fromkeys(result.kind for result in phased):
         group = [result for result in results if result.kind == kind]
         what = (
             "pin speed, sleeve displacement and pin contact force"
@@ -235,6 +244,41 @@ def _draw_figures(comparison, results, labels, colours, out: Path) -> list[Repor
         )
     draw_in_parallel(drawings)  # one process per core, each takes the next figure
     return drawn
+
+
+def _gear_change_figures(save, changes: dict, labels, colours) -> None:
+    """The figures of whole gear changes (:mod:`~exu_synchro.report.gear_change_figures`)."""
+    save(
+        "gear_change_timeline",
+        "Torque gap per change",
+        "The parts of every change's torque gap stacked from the clutch command (disengagement to out of gear, "
+        "neutral and hand-over, free push, synchronization, meshing, clutch closing), the cases side by side in "
+        "each change; the number at the end of a bar is its torque gap.",
+        gear_change_figures.torque_gap_bars,
+        changes,
+        labels,
+    )
+    save(
+        "gear_change_pin_forces",
+        "Pin force of every stroke",
+        "Magnitude of the pin contact force over time from the clutch command, the cases overlaid: the disengaging "
+        "stroke (left; the pull-out, then the unloaded pin rattling in its backlash) and the engaging stroke "
+        "(right; free push, synchronization, meshing).",
+        gear_change_figures.stroke_pin_forces,
+        changes,
+        labels,
+        colours,
+    )
+    save(
+        "gear_change_drums",
+        "Unrolled drums",
+        "Every groove's sleeve position over the cam angle (dashed) with the simulated sleeve positions of every "
+        "stroke (thick), the cases overlaid in their colours; dotted: the gear positions of the first case's drum.",
+        gear_change_figures.unrolled_drums,
+        changes,
+        labels,
+        colours,
+    )
 
 
 def render_page(comparison, results, labels, drawn, schedule, figures: bool, settings: ReportSettings) -> str:

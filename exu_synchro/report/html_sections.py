@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from markupsafe import Markup, escape
 
 from ..cases.provenance import ParameterLine, read_provenance
-from .engineering import QUANTITIES, engineering_quantities, passes, recommend
+from .engineering import GEAR_CHANGE_WEIGHTS, QUANTITIES, engineering_quantities, passes, recommend
 from .html_blocks import REFERENCES, Folded, cite, mark, num, paragraph, signed, table_block
-from .settings import ASSUMPTIONS, ReportSettings
+from .html_gear_change import gear_change_blocks
+from .settings import ASSUMPTIONS, DEFAULT_WEIGHTS, ReportSettings
 from .text import format_value, verdict_sentence
 
 __all__ = ["Section", "page_sections"]
@@ -31,6 +32,10 @@ def page_sections(comparison, results, labels, by_key, schedule, figures: bool, 
         return [by_key[key] for key in keys if key in by_key]
 
     gearshift = any(result.kind == "gearshift" for result in results)
+    changes = any(result.kind == "gear_change" for result in results)
+    phased = [result for result in results if result.kind != "gear_change"]
+    if changes and settings.weights == DEFAULT_WEIGHTS:  # the default rule weighs no metric of a whole change
+        settings = replace(settings, weights=dict(GEAR_CHANGE_WEIGHTS))
     quantities = {result.name: engineering_quantities(result, settings) for result in results}
     quantity_rows = _quantity_rows(quantities)
     verdict_rows = data["verdict"]
@@ -39,7 +44,10 @@ def page_sections(comparison, results, labels, by_key, schedule, figures: bool, 
     if "mechanism" in by_key:
         out.append(Section("mechanism", "The mechanism", shown("mechanism")))
     out.append(Section("cases", "Cases and parameters", _cases(data, results, labels)))
-    out.append(Section("timeline", "Phase timeline", shown("phase_timeline") + [_phase_table(results, labels)]))
+    if changes:
+        out.append(Section("gear-changes", "Whole gear changes", gear_change_blocks(data, labels, by_key)))
+    if phased:
+        out.append(Section("timeline", "Phase timeline", shown("phase_timeline") + [_phase_table(phased, labels)]))
     histories = [figure for key, figure in by_key.items() if key.startswith(("overlays_", "slip_force_meshing_"))]
     if histories:
         out.append(Section("overlays", "Time histories", histories))

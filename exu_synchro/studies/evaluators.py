@@ -113,7 +113,8 @@ def point_case_data(base_data: dict, fixed: dict, inputs: dict) -> dict:
 
 @dataclass(frozen=True)
 class CaseEvaluator:
-    """Simulate the base case with each point's values (a dotted key per factor).
+    """Run the base case with each point's values (a dotted key per factor); a case of any kind that runs, a whole
+    gear change too (:func:`~exu_synchro.gear_change.any_case.run_case`).
 
     Attributes
     ----------

@@ -32,6 +32,10 @@ __all__ = ["Study", "StudyResult", "load_study", "BASE_INDEX"]
 
 #: the row index of the base case's own run
 BASE_INDEX = -1
+#: the kinds a base case may have: every kind with a model, and whole gear changes (a chain of strokes); the
+#: evaluator runs them all through :func:`~exu_synchro.gear_change.any_case.run_case`, imported only where
+#: a run runs (validating a study imports no engine)
+RUNNABLE_KINDS = (*BUILDERS, "gear_change")
 
 
 def _settable_keys(data) -> set[str]:
@@ -276,8 +280,8 @@ def load_study(path) -> Study:
         return Study(spec, source, None, FunctionEvaluator(spec.function, spec.design.runs_per_task or 512))
     base_path = (path.parent / spec.base_case).resolve()
     base = load_case(base_path)
-    if base.kind not in BUILDERS:
-        reason = f"must be a case that runs (kinds {sorted(BUILDERS)}; got kind {base.kind!r})"
+    if base.kind not in RUNNABLE_KINDS:
+        reason = f"must be a case that runs (kinds {sorted(RUNNABLE_KINDS)}; got kind {base.kind!r})"
         raise CaseError(source, [("base_case", reason)])
     base_data = read_case_data(base_path)
     known = _settable_keys(point_case_data(base_data, spec.fixed, {}))

@@ -96,7 +96,7 @@ def _refused_before_simulating(monkeypatch):
         raise AssertionError("simulated although the output folder is unusable")
 
     monkeypatch.setattr("exu_synchro.simulation.simulate", not_here)  # the CLI imports it when it runs
-    monkeypatch.setattr("exu_synchro.comparison.runner.simulate", not_here)
+    monkeypatch.setattr("exu_synchro.gear_change.any_case.simulate", not_here)
 
 
 @pytest.mark.parametrize("command", ["run", "compare"])

@@ -176,7 +176,7 @@ def test_worker_reports_bad_input_and_internal_errors_without_raising(monkeypatc
     def broken(case, integrator):
         raise ZeroDivisionError("boom")
 
-    monkeypatch.setattr("exu_synchro.comparison.runner.simulate", broken)
+    monkeypatch.setattr("exu_synchro.gear_change.any_case.simulate", broken)
     data = load_case(CYCLOIDAL).model_dump()
     [outcome] = run_tasks([RunTask("y", "y.toml", data, "exudyn")], jobs=1, progress=False)
     assert outcome.status == "failed"
@@ -192,7 +192,7 @@ def test_followers_run_only_after_their_task_succeeded(monkeypatch):
         ran.append(case.name)
         return SimpleNamespace(kind="gearshift", extra={}, metrics={})
 
-    monkeypatch.setattr("exu_synchro.comparison.runner.simulate", fake_simulate)
+    monkeypatch.setattr("exu_synchro.gear_change.any_case.simulate", fake_simulate)
     good = load_case(CYCLOIDAL).model_dump()
     tasks = [RunTask("good", "good.toml", good, "exudyn"), RunTask("bad", "bad.toml", {"kind": "gearshift"}, "exudyn")]
     shift = ScheduledShift(from_gear=3, to_gear=4, vehicle_speed_kmh=45.0, count=1)
