@@ -74,7 +74,7 @@ VERDICT_METRICS = (
     MetricSpec("pin_force_at_ring_contact", "pin force at ring contact", "N", 1.0, "lower", 0.05),
     MetricSpec("peak_shift_force", "peak shift (fork) force", "N", 1.0, "lower"),
     MetricSpec("peak_cam_torque", "peak cam torque (sizes the motor)", "N m", 1.0, "lower"),
-    MetricSpec("friction_work", "cone friction work", "J", 1.0, "lower"),
+    MetricSpec("friction_work", "friction work", "J", 1.0, "lower"),
     MetricSpec("wear_pin_peak", "peak pin wear", "c_w", 1.0, "lower"),
     MetricSpec("wear_pin_mean", "mean pin wear", "c_w", 1.0, "lower"),
     MetricSpec("pin_uniformity_index", "pin wear uniformity U", "-", 1.0, "higher"),
