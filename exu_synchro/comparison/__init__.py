@@ -5,7 +5,7 @@ needs only the run store (the study engine, say) does not import the engine;
 the names are therefore listed here too, and a test keeps the two lists one.
 """
 
-import importlib
+from ..lazy import lazy_exports
 
 __all__ = [
     "Comparison",
@@ -18,7 +18,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name):
-    if name in __all__:
-        return getattr(importlib.import_module(".comparison", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__, __dir__ = lazy_exports(__name__, dict.fromkeys(__all__, ".comparison"))
