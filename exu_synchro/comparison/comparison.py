@@ -279,8 +279,9 @@ def compare_cases(
     Raises
     ------
     CaseError
-        If the duty-cycle file is bad input (case files never raise: they are
-        reported in the outcome).
+        If the duty-cycle file is bad input, or none of the valid cases is a
+        gearshift case (the schedule is one of engagement strokes); case files
+        never raise: they are reported in the outcome.
     OutputError
         If ``out_dir`` cannot be used or another process holds its lock
         (raised before any run).
@@ -295,6 +296,12 @@ def compare_cases(
     started = time.perf_counter()
     schedule = duty_cycle if isinstance(duty_cycle, DutyCycle) or duty_cycle is None else load_duty_cycle(duty_cycle)
     outcomes, tasks = _prepare(paths, integrator)
+    if schedule is not None and tasks and not any(task.data.get("kind") == "gearshift" for task in tasks):
+        # a schedule of single engagement strokes: whole gear changes and synchronizers have none to run
+        kinds = sorted({task.data.get("kind") for task in tasks})
+        source = duty_cycle if not isinstance(duty_cycle, DutyCycle) else f"duty cycle {schedule.name!r}"
+        reason = f"applies to gearshift cases only; the cases to compare are of kind {', '.join(kinds)}"
+        raise CaseError(str(source), [("--duty-cycle", reason)])
     followers = _followers(tasks, schedule)
     with contextlib.ExitStack() as held:
         out = None

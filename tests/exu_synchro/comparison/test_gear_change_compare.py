@@ -151,3 +151,14 @@ def test_compare_an_upshift_with_a_downshift(tmp_path):
     for name in data["cases"]:
         summary = json.loads((out / "cases" / name / "summary.json").read_text())
         assert data["cases"][name]["torque_gap"] == summary["changes"][0]["torque_gap"]
+
+
+def test_a_duty_cycle_with_only_whole_changes_exits_2_naming_the_option(tmp_path, capsys):
+    """The shipped schedule is one of engagement strokes: with no gearshift case it has nothing to run."""
+    out = tmp_path / "out"
+    duty = str(CASES / "duty_cycle.toml")
+    status = main(["compare", str(CYCLOIDAL), str(DOWNSHIFT), "--out", str(out), "--duty-cycle", duty, "--no-progress"])
+    assert status == 2
+    message = capsys.readouterr().err
+    assert "duty_cycle.toml: --duty-cycle: applies to gearshift cases only" in message and "gear_change" in message
+    assert not out.exists()  # refused before any run
