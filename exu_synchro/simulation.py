@@ -42,6 +42,7 @@ __all__ = [
     "integrator_options",
     "reproducing_command",
     "MAX_STEP_HALVINGS",
+    "refined_options",
     "OBSERVING_OPTIONS",
 ]
 
@@ -77,7 +78,7 @@ def integrator_options(case, integrator: str, **options) -> dict:
     return options
 
 
-def _refined(integrator: str, options: dict, halvings: int) -> dict:
+def refined_options(integrator: str, options: dict, halvings: int) -> dict:
     """``options`` with the step halved ``halvings`` times (RADAU5: the tolerances that correspond)."""
     if halvings == 0:
         return options
@@ -208,7 +209,7 @@ def _simulate_until_balanced(case, integrator: str, options: dict):
             model = build_model(case)  # a built model keeps its run state: one model per integration
         try:
             with failures_carry_history():
-                history = integrate(model, integrator, **_refined(integrator, base_options, halvings))
+                history = integrate(model, integrator, **refined_options(integrator, base_options, halvings))
         except SimulationError as error:
             if error.history is not None:
                 _with_partial_result(error, case, model, error.history)

@@ -103,9 +103,9 @@ GEAR_CHANGE_METRICS = (
     MetricSpec("clutch_closing_duration", "gap part: clutch closing", "ms", 1e3, "lower"),
     MetricSpec("pull_out_force", "pull-out force at the release", "N", 1.0, "lower"),
     MetricSpec("peak_pull_force", "peak fork pull (disengaging stroke)", "N", 1.0, "lower"),
-    # the disengaging stroke's peak is a strike of the unloaded pin in its backlash, barely converged in the step:
-    # 275 N at 0.01 ms, 262 N at 0.0025 ms on the constant-speed 2->3 change (docs/barrel_cam.md section 4), 5 %
-    MetricSpec("peak_pin_force_out", "peak pin force, disengaging stroke", "N", 1.0, "lower", 0.05),
+    # the disengaging stroke's peak is an 11 us flank strike of the unloaded pin in its backlash: at the shipped
+    # 0.01 ms step a sample of the pulse, up to 20 % off the converged value (docs/barrel_cam.md section 4)
+    MetricSpec("peak_pin_force_out", "peak pin force, disengaging stroke", "N", 1.0, "lower", 0.2),
     MetricSpec("peak_pin_force_in", "peak pin force, engaging stroke", "N", 1.0, "lower"),
     MetricSpec("peak_flank_force", "peak groove flank force", "N", 1.0, "lower"),
     MetricSpec("peak_cam_torque", "peak cam torque (sizes the motor)", "N m", 1.0, "lower"),

@@ -21,7 +21,9 @@ stroke's origin); when the sleeve changes, the new one starts at rest in
 neutral and the old one stays in its detent. The clutch ramps
 (:class:`~exu_synchro.physics.clutch.ClutchRamp`) add their times to the
 timeline. Each stroke is integrated with the chosen integrator; the energy
-balance of the change adds the strokes' residuals and throughputs.
+balance of the change adds the strokes' residuals and throughputs, and the
+stroke holding the larger residual is refined until it closes
+(:func:`_balanced_change`).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ from ..physics.clutch import ClutchRamp
 from ..physics.gearbox import Gearbox
 from ..results import RESULTS
 from ..results.energy import energy_residual
-from ..simulation import integrator_options
+from ..simulation import MAX_STEP_HALVINGS, integrator_options, refined_options
 from ..solvers import SimulationError, integrate
 from .result import ChangeRun, GearChangeResult, Stroke
 
@@ -80,43 +82,85 @@ def handed_over_state(model, history, translation: float, sign: float):
     return sign * q, sign * v
 
 
-def _integrate(model, stroke_case, integrator: str, options: dict, step_size: float | None, label: str):
+def _integrate(model, stroke_case, integrator: str, options: dict, step_size: float | None, halvings: int, label: str):
     options = integrator_options(stroke_case, integrator, **options)
     if integrator == "exudyn" and step_size is not None:
         options["settings"] = dataclasses.replace(options["settings"], step_size=step_size)
     try:
-        return integrate(model, integrator, **options)
+        return integrate(model, integrator, **refined_options(integrator, options, halvings))
     except SimulationError as error:
         raise SimulationError(f"{label} {error.phase}", error.time, error.cause) from error
 
 
-def _run_change(case, index: int, integrator: str, options: dict) -> ChangeRun:
+def _disengage(case, index: int, integrator: str, options: dict, halvings: int):
+    """The disengaging stroke of change ``index``: ``(drum strokes, stage, Stroke)``."""
     old, new = case.changes[index]
     out_stroke, in_stroke = case.drum.drum.strokes(old, new)
-    out_case, in_case = case.stroke_case(index, out_stroke), case.stroke_case(index, in_stroke)
+    out_case = case.stroke_case(index, out_stroke)
     stage = disengagement_stage(case, old, out_stroke, in_stroke)
     out_model = build_disengagement_model(out_case, stage)
-    out_history = _integrate(
-        out_model, out_case, integrator, options, case.disengagement.step_size, f"{old}->{new} out of gear {old}:"
-    )
+    if integrator == "radau":
+        # the unloaded pin strikes its flanks for ~11 us, far below RADAU5's output interval (0.1 ms): every
+        # accepted step is kept, or the peak pin force misses the strikes (measured: 223 N against 272.5 N)
+        options = {"record_steps": True, **options}
+    label = f"{old}->{new} out of gear {old}:"
+    out_history = _integrate(out_model, out_case, integrator, options, case.disengagement.step_size, halvings, label)
+    names = [groove.name for groove in case.drum.grooves]
+    out = Stroke(out_stroke, names[out_stroke.groove], out_case, out_model, out_history, start=stage.lead)
+    return (out_stroke, in_stroke), stage, out
+
+
+def _engage(case, index: int, integrator: str, options: dict, halvings: int, disengaged) -> ChangeRun:
+    """The engaging stroke of change ``index`` after its disengaging stroke (the state handed over on one sleeve)."""
+    old, new = case.changes[index]
+    (out_stroke, in_stroke), stage, out = disengaged
+    in_case = case.stroke_case(index, in_stroke)
     in_model = build_gearshift_model(in_case)
     in_model.outputs = tuple(in_model.outputs) + flank_outputs(gearshift_parts(in_case))
     if in_stroke.groove == out_stroke.groove:
         sign = in_stroke.direction / out_stroke.direction
-        handed = handed_over_state(out_model, out_history, stage.neutral, sign)
-        in_model.initial_positions[: out_model.size] = handed[0]
-        in_model.initial_velocities[: out_model.size] = handed[1]
-    in_history = _integrate(in_model, in_case, integrator, options, None, f"{old}->{new} into gear {new}:")
+        handed = handed_over_state(out.model, out.history, stage.neutral, sign)
+        in_model.initial_positions[: out.model.size] = handed[0]
+        in_model.initial_velocities[: out.model.size] = handed[1]
+    in_history = _integrate(in_model, in_case, integrator, options, None, halvings, f"{old}->{new} into gear {new}:")
     engagement = RESULTS["gearshift"](in_case, in_model, in_history)
     names = [groove.name for groove in case.drum.grooves]
-    return ChangeRun(
-        old,
-        new,
-        stage,
-        Stroke(out_stroke, names[out_stroke.groove], out_case, out_model, out_history, start=stage.lead),
-        Stroke(in_stroke, names[in_stroke.groove], in_case, in_model, in_history, start=stage.lead + stage.end_time),
-        engagement,
-    )
+    into = Stroke(in_stroke, names[in_stroke.groove], in_case, in_model, in_history, start=stage.lead + stage.end_time)
+    return ChangeRun(old, new, stage, out, into, engagement)
+
+
+def _balanced_change(case, index: int, integrator: str, options: dict) -> ChangeRun:
+    """Change ``index``, its strokes refined until the energy balance of the change closes.
+
+    As :func:`~exu_synchro.simulation.simulate` does for a single run, at most
+    :data:`~exu_synchro.simulation.MAX_STEP_HALVINGS` times; each refinement
+    halves the step (RADAU5: the tolerances) of the stroke holding the larger
+    share of the residual. A pin still rattling when the sleeve is handed over
+    (1->2) can open the engaging stroke's balance at its step; the
+    disengaging stroke, which resolves the rattle, is then kept.
+    """
+    tolerance = case.simulation.energy_balance_tolerance
+    halvings = {"out": 0, "in": 0}
+    disengaged = _disengage(case, index, integrator, options, 0)
+    while True:
+        run = _engage(case, index, integrator, options, halvings["in"], disengaged)
+        residuals = [energy_residual(stroke.model, stroke.history) for stroke in run.strokes]
+        error = run.energy_balance_error
+        if error <= tolerance:
+            return run
+        if sum(halvings.values()) == MAX_STEP_HALVINGS:
+            raise SimulationError(
+                f"{run.label}",
+                0.0,
+                f"the energy balance of the change does not close: {error:.2e} > {tolerance:g} with the strokes' "
+                f"steps halved {halvings['out']} (out) and {halvings['in']} (in) times (stroke residuals "
+                f"{[float(residual) for residual in residuals]} J)",
+            )
+        if abs(residuals[0]) >= abs(residuals[1]):
+            halvings["out"] += 1
+            disengaged = _disengage(case, index, integrator, options, halvings["out"])
+        else:
+            halvings["in"] += 1
 
 
 def run_gear_change(case, integrator: str = "exudyn", **options) -> GearChangeResult:
@@ -127,19 +171,9 @@ def run_gear_change(case, integrator: str = "exudyn", **options) -> GearChangeRe
     SimulationError
         If a stroke fails (named ``a->b out of gear a`` or ``a->b into gear b``)
         or the energy balance of a change does not close within
-        ``simulation.energy_balance_tolerance``.
+        ``simulation.energy_balance_tolerance`` after the refinements of
+        :func:`_balanced_change`.
     """
     started = clock.perf_counter()
-    runs = [_run_change(case, index, integrator, options) for index in range(len(case.changes))]
-    result = GearChangeResult(case, integrator, runs, clock.perf_counter() - started)
-    tolerance = case.simulation.energy_balance_tolerance
-    for run in runs:
-        error = run.energy_balance_error
-        if error > tolerance:
-            raise SimulationError(
-                f"{run.label}",
-                0.0,
-                f"the energy balance of the change does not close: {error:.2e} > {tolerance:g} (stroke residuals "
-                f"{[energy_residual(s.model, s.history) for s in run.strokes]} J)",
-            )
-    return result
+    runs = [_balanced_change(case, index, integrator, options) for index in range(len(case.changes))]
+    return GearChangeResult(case, integrator, runs, clock.perf_counter() - started)

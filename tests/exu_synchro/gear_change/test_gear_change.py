@@ -11,12 +11,16 @@ from exu_synchro.cases import load_case
 from exu_synchro.cli import main
 from exu_synchro.gear_change import run_gear_change
 from exu_synchro.gear_change.result import TORQUE_GAP_PARTS
+from exu_synchro.gear_change.runner import disengagement_stage
+from exu_synchro.physics import back_taper
 from exu_synchro.simulation import simulate
+from exu_synchro.solvers import SimulationError
 
 CASES = Path(__file__).resolve().parents[3] / "cases"
 SIX_SPEED = CASES / "drum_six_speed_cycloidal.toml"
 UPSHIFT = CASES / "drum_2to3_cycloidal.toml"
 DOWNSHIFT = CASES / "drum_3to2_cycloidal.toml"
+CONSTANT_SPEED = CASES / "drum_2to3_constant_speed.toml"
 
 
 @pytest.mark.parametrize(
@@ -91,6 +95,24 @@ def test_an_upshift_with_a_groove_hand_over_runs_through_its_timeline(tmp_path, 
     assert "2->3: torque gap" in capsys.readouterr().out
 
 
+@pytest.mark.parametrize("opening_time_ms", [40.0, 0.0])
+def test_the_pull_out_force_of_every_step_is_the_back_taper_closed_form(opening_time_ms):
+    """The per-step evaluation (floats: plain arithmetic on the ramp's knots) and the array one against
+    ``2 T / d_m tan(phi + rho)`` of the clutch torque, from the clutch command on; tolerance: round-off."""
+    case = load_case(UPSHIFT).updated({"clutch.opening_time_ms": opening_time_ms})
+    out_stroke, in_stroke = case.drum.drum.strokes(2, 3)
+    stage = disengagement_stage(case, 2, out_stroke, in_stroke)
+    times = np.linspace(-stage.lead, stage.end_time, 401)
+    closed_form = back_taper.pull_out_force(
+        stage.dog_torque(times), stage.mean_diameter, stage.back_taper_angle, stage.flank_friction
+    )
+    assert np.max(closed_form) > 0.0 or opening_time_ms == 0.0
+    per_step = np.array([stage.pull_out_force(float(t)) for t in times])
+    scale = 1e-12 * max(float(np.max(closed_form)), 1.0)
+    assert np.max(np.abs(per_step - closed_form)) <= scale
+    assert np.max(np.abs(stage.pull_out_force(times) - closed_form)) <= scale
+
+
 def test_a_downshift_turns_the_cam_backwards_and_closes_its_energy_balance():
     result = run_gear_change(load_case(DOWNSHIFT))
     change = result.changes[0]
@@ -101,24 +123,22 @@ def test_a_downshift_turns_the_cam_backwards_and_closes_its_energy_balance():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    ("path", "rattle_peak_checked"), [(UPSHIFT, True), (CASES / "drum_2to3_constant_speed.toml", False)]
-)
-def test_radau5_and_the_fast_path_agree_on_a_whole_change(path, rattle_peak_checked):
-    """Timeline 0.5 %, peak forces 2 % (the issue's acceptance).
+@pytest.mark.parametrize(("path", "strike_step_ms"), [(UPSHIFT, 0.0025), (CONSTANT_SPEED, 0.00125)])
+def test_radau5_and_the_fast_path_agree_on_a_whole_change(path, strike_step_ms):
+    """Timeline 0.5 %, peak forces 2 % (the issue's acceptance), the disengaging stroke at a step that resolves strikes.
 
-    Measured, cycloidal: timeline within 2e-5, every peak within 2e-5. Constant speed (engaging stroke at the
-    case's 0.0125 ms): timeline within 5e-5, pull-out force 2e-13, engaging peak pin force and cam torque 3e-5;
-    its disengaging peak pin force is a strike of the pin rattling in the groove backlash just after the
-    pull-out (Exudyn 275 N at 0.01 ms, 262 N at 0.0025 ms; RADAU5 223 N, the release force): not converged in
-    the step, so it is left out there (docs/barrel_cam.md, section 4).
+    The unloaded pin strikes its flanks for ~11 us (docs/barrel_cam.md, section 4); RADAU5 keeps every accepted
+    step of the disengaging stroke (its 0.1 ms output grid missed the strikes: 223 N instead of 272.5 N at constant
+    speed). A fixed step samples a strike's pulse: at the cases' 10 us the disengaging peak is off by up to 17 %
+    (measured, cycloidal: 128.8 N against 155.8 N), so the fast path runs it here at the step where the peak has
+    converged (measured: cycloidal 156.5 N at 2.5 us, RADAU5 155.8 N; constant speed 270.5 N at 1.25 us, RADAU5
+    272.5 N at rtol 1e-5 and 272.6 N at 1e-6). The engaging stroke runs at the case's step.
     """
-    case = load_case(path)
+    case = load_case(path).updated({"disengagement.step_size_ms": strike_step_ms})
     fast, reference = (run_gear_change(case, integrator).changes[0].metrics for integrator in ("exudyn", "radau"))
     for key, value in reference["timeline_ms"].items():
         assert fast["timeline_ms"][key] == pytest.approx(value, rel=5e-3, abs=1e-9), key
-    keys = ["pull_out_force", "peak_pin_force_in", "peak_cam_torque"] + ["peak_pin_force_out"] * rattle_peak_checked
-    for key in keys:
+    for key in ("pull_out_force", "peak_pin_force_out", "peak_pin_force_in", "peak_cam_torque"):
         assert fast[key] == pytest.approx(reference[key], rel=2e-2), key
     assert reference["energy_balance_error"] < 1e-3
 
@@ -126,9 +146,11 @@ def test_radau5_and_the_fast_path_agree_on_a_whole_change(path, rattle_peak_chec
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 16's performance target is not met: the disengaging strokes run at 0.01 ms (the unloaded pin "
-    "rattles in its backlash in neutral), 12925 steps each against ~2000 of an engagement; measured 10.5x in CPU "
-    "time (docs/barrel_cam.md, section 4)",
+    reason="issue 16's performance target is not met: the unloaded pin strikes its flanks in every half period of "
+    "the fork mode (a crossing of its 20 um backlash, then 4-6 bounces of ~11 us within 0.5 ms), from the release to "
+    "the end of the stroke, so the disengaging strokes run at 0.01 ms throughout: 12925 steps each against "
+    "1500-2000 of an engagement, ~125 us a step of which ~70 us are the integrator's per-step Python; measured "
+    "10-13x in CPU time on the shared machine (docs/barrel_cam.md, section 4)",
 )
 def test_the_six_speed_run_costs_less_than_five_times_five_engagement_strokes():
     """CPU time (the machine is shared: wall time measures the other jobs too); BLAS runs on one thread."""
@@ -143,6 +165,17 @@ def test_the_six_speed_run_costs_less_than_five_times_five_engagement_strokes():
         simulate(change.into.case)
     strokes = time.process_time() - started
     assert whole_run < 5.0 * strokes, (whole_run, strokes)
+
+
+def test_a_change_whose_balance_does_not_close_is_refined_then_fails_naming_the_halvings():
+    """A tolerance no run meets (1e-9): the stroke with the larger residual, the engagement here (3e-3 J against
+    1e-5 J of the disengaging stroke), is halved the allowed twice, then the run fails naming the change."""
+    case = load_case(UPSHIFT).updated({"simulation.energy_balance_tolerance": 1e-9})
+    with pytest.raises(SimulationError) as failure:
+        run_gear_change(case)
+    message = str(failure.value)
+    assert "2->3" in message and "does not close" in message
+    assert "halved 0 (out) and 2 (in) times" in message
 
 
 def test_a_sleeve_the_fork_cannot_pull_out_fails_the_run_with_the_reason(tmp_path, capsys):
