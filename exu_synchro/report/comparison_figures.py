@@ -29,6 +29,9 @@ __all__ = [
     "metrics_relative_to_reference",
     "duty_cycle_wear",
     "duty_cycle_shares",
+    "figure_and_axes",
+    "saved",
+    "plain_labels",
     "DPI",
 ]
 
@@ -66,7 +69,7 @@ OVERLAYS = {
 ROBUST_WINDOW = 1e-3
 
 
-def _subplots(*grid, figsize, constrained_layout: bool = False, **options):
+def figure_and_axes(*grid, figsize, constrained_layout: bool = False, **options):
     """``(figure, axes)`` like ``pyplot.subplots``, on a figure of its own (:func:`new_figure`)."""
     figure = new_figure(figsize=figsize, layout="constrained" if constrained_layout else None)
     return figure, figure.subplots(*grid, **options)
@@ -78,13 +81,14 @@ def _colour_map(name: str):
     return matplotlib.colormaps[name]
 
 
-def _finish(figure, path):
+def saved(figure, path):
+    """``figure``, written to ``path`` first when one is given."""
     if path is not None:
         save_figure(figure, path, DPI)
     return figure
 
 
-def _plain(labels: dict[str, str]) -> dict[str, str]:
+def plain_labels(labels: dict[str, str]) -> dict[str, str]:
     """The case labels as figure text (:func:`~exu_synchro.report.run_figures.plain_text`)."""
     return {name: plain_text(label) for name, label in labels.items()}
 
@@ -114,8 +118,8 @@ def _series(result, name: str) -> np.ndarray:
 
 def phase_timeline(results, labels: dict[str, str], path=None):
     """Gantt chart of the phases of every case, dog-teeth strikes marked, durations written in the bars."""
-    labels = _plain(labels)
-    figure, axes = _subplots(figsize=(11, 0.75 * len(results) + 1.6), constrained_layout=True)
+    labels = plain_labels(labels)
+    figure, axes = figure_and_axes(figsize=(11, 0.75 * len(results) + 1.6), constrained_layout=True)
     cycle = _colour_map("tab20").colors
     others = [name for name in dict.fromkeys(p.name for r in results for p in r.phases) if name not in PHASE_COLOURS]
     colours = {**PHASE_COLOURS, **{name: cycle[k % len(cycle)] for k, name in enumerate(others)}}
@@ -150,7 +154,7 @@ def phase_timeline(results, labels: dict[str, str], path=None):
     names = [f"{name}: {PHASE_MEANING[name]}" if name in PHASE_MEANING else name for name in seen]
     axes.legend(list(seen.values()), names, fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     axes.set_title("Phase timeline per case (the number at the right end is the shift time)", fontsize=10)
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def time_history_overlays(results, labels: dict[str, str], colours: dict[str, str], path=None):
@@ -159,11 +163,11 @@ def time_history_overlays(results, labels: dict[str, str], colours: dict[str, st
     All results must be of one kind. The end of synchronization of each case
     is marked by a dotted line in its colour.
     """
-    labels = _plain(labels)
+    labels = plain_labels(labels)
     kind = results[0].kind
     panels = OVERLAYS[kind]
     height = 3.0 * len(panels)
-    figure, axes = _subplots(
+    figure, axes = figure_and_axes(
         len(panels),
         1,
         figsize=(11, height),
@@ -197,7 +201,7 @@ def time_history_overlays(results, labels: dict[str, str], colours: dict[str, st
         "y-limits of the running median (the start-up chatter clipped), the full range at the right",
         fontsize=9,
     )
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def _robust_limits(ax, results, name: str, scale: float, colours: dict[str, str]) -> None:
@@ -226,9 +230,9 @@ def _robust_limits(ax, results, name: str, scale: float, colours: dict[str, str]
 
 def pin_load_heat_map(results, labels: dict[str, str], path=None):
     """Node load over pin node x time, one panel per case on a shared colour scale, phases marked."""
-    labels = _plain(labels)
+    labels = plain_labels(labels)
     height = 2.3 * len(results) + 0.8
-    figure, axes = _subplots(
+    figure, axes = figure_and_axes(
         len(results), 1, figsize=(11, height), sharex=True, squeeze=False, gridspec_kw=fixed_margins(11, height)
     )
     peak = max(float(np.max(result.node_loads)) for result in results)
@@ -269,7 +273,7 @@ def pin_load_heat_map(results, labels: dict[str, str], path=None):
         "Load over the pin nodes and time (node position from the groove entrance; dark grey: after meshing)",
         fontsize=10,
     )
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def pin_wear_vs_node(wears, labels: dict[str, str], path=None, angle_step_deg: float = 20.0):
@@ -279,12 +283,12 @@ def pin_wear_vs_node(wears, labels: dict[str, str], path=None, angle_step_deg: f
     is the cumulative wear up to the cam angle over the largest final node
     wear among all cases, so panels compare directly.
     """
-    labels = _plain(labels)
+    labels = plain_labels(labels)
     names = list(wears)
     columns = min(3, len(names))
     rows = int(np.ceil(len(names) / columns))
     width, height = 4.2 * columns, 3.4 * rows + 0.6
-    figure, axes = _subplots(
+    figure, axes = figure_and_axes(
         rows, columns, figsize=(width, height), sharey=True, squeeze=False, gridspec_kw=fixed_margins(width, height)
     )
     reference = max(float(wear.pin.max()) for wear in wears.values()) or 1.0
@@ -314,13 +318,13 @@ def pin_wear_vs_node(wears, labels: dict[str, str], path=None, angle_step_deg: f
     for ax in axes.ravel()[len(names) :]:
         ax.set_visible(False)
     figure.suptitle("Pin wear along the engaged length, cam angle as parameter (like seed 003 Fig. 14)", fontsize=10)
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def groove_wear_vs_angle(wears, labels: dict[str, str], colours: dict[str, str], path=None):
     """Seed 003 Fig. 13: groove wear per degree vs groove angle, all cases on one scale."""
-    labels = _plain(labels)
-    figure, axes = _subplots(figsize=(11, 4.4), gridspec_kw=fixed_margins(11, 4.4, top=0.45))
+    labels = plain_labels(labels)
+    figure, axes = figure_and_axes(figsize=(11, 4.4), gridspec_kw=fixed_margins(11, 4.4, top=0.45))
     reference = max(float(wear.groove_density.max()) for wear in wears.values()) or 1.0
     for name, wear in wears.items():
         density = 100.0 * wear.groove_density / reference
@@ -338,7 +342,7 @@ def groove_wear_vs_angle(wears, labels: dict[str, str], colours: dict[str, str],
     axes.grid(alpha=0.3)
     axes.legend(fontsize=8)
     axes.set_title("Groove wear along the cam angle (like seed 003 Fig. 13)", fontsize=10)
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def metrics_relative_to_reference(
@@ -355,10 +359,12 @@ def metrics_relative_to_reference(
     bar end); the text is green where the case is better than the reference,
     red where it is worse.
     """
-    labels = _plain(labels)
+    labels = plain_labels(labels)
     rows = [row for row in verdict_rows if row["values"].get(reference) not in (None, 0.0) and len(row["values"]) > 1]
     others = [name for name in labels if name != reference]
-    figure, axes = _subplots(figsize=(11, 0.34 * len(rows) * max(1, len(others)) ** 0.6 + 1.4), constrained_layout=True)
+    figure, axes = figure_and_axes(
+        figsize=(11, 0.34 * len(rows) * max(1, len(others)) ** 0.6 + 1.4), constrained_layout=True
+    )
     height = 0.8 / max(1, len(others))
     for k, name in enumerate(others):
         for i, row in enumerate(rows):
@@ -394,15 +400,15 @@ def metrics_relative_to_reference(
     axes.grid(axis="x", alpha=0.3)
     axes.legend(fontsize=8, loc="lower right")
     axes.set_title(f"Metrics relative to the reference case {labels[reference]}", fontsize=10)
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def duty_cycle_wear(tracks_by_case, labels: dict[str, str], colours: dict[str, str], basis: str, path=None):
     """Wear accumulated over the duty cycle per engaged gear: pin along its length, groove along the rise."""
-    labels, basis = _plain(labels), plain_text(basis)
+    labels, basis = plain_labels(labels), plain_text(basis)
     gears = sorted({gear for tracks in tracks_by_case.values() for gear in tracks})
     height = 2.4 * len(gears) + 0.8
-    figure, axes = _subplots(
+    figure, axes = figure_and_axes(
         len(gears), 2, figsize=(11, height), squeeze=False, gridspec_kw=fixed_margins(11, height, left=0.9, wspace=0.3)
     )
     for row, gear in enumerate(gears):
@@ -429,17 +435,17 @@ def duty_cycle_wear(tracks_by_case, labels: dict[str, str], colours: dict[str, s
     figure.suptitle(
         "Wear accumulated over the duty cycle, per engaged gear (its pin face and groove rise)", fontsize=10
     )
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def duty_cycle_shares(
     duty_cases: dict[str, dict], labels: dict[str, str], colours: dict[str, str], basis: str, path=None
 ):
     """Grouped bars: how much each scheduled shift contributes to the duty-cycle wear of every case."""
-    labels, basis = _plain(labels), plain_text(basis)
+    labels, basis = plain_labels(labels), plain_text(basis)
     names = [name for name, data in duty_cases.items() if data["status"] == "ok"]
     shifts = [entry["shift"] for entry in duty_cases[names[0]]["per_shift"]]
-    figure, axes = _subplots(figsize=(11, 4.2), constrained_layout=True)
+    figure, axes = figure_and_axes(figsize=(11, 4.2), constrained_layout=True)
     width = 0.8 / len(names)
     for k, name in enumerate(names):
         contributions = [entry["contribution"] for entry in duty_cases[name]["per_shift"]]
@@ -456,4 +462,4 @@ def duty_cycle_shares(
     axes.grid(axis="y", alpha=0.3)
     axes.legend(fontsize=8)
     axes.set_title(f"Contribution of each shift to the duty-cycle wear (counts {basis})", fontsize=10)
-    return _finish(figure, path)
+    return saved(figure, path)

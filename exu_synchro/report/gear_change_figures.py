@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .comparison_figures import _finish, _plain, _subplots
+from .comparison_figures import figure_and_axes, plain_labels, saved
 from .run_figures import DPI, decimate
 
 __all__ = ["torque_gap_bars", "stroke_pin_forces", "unrolled_drums", "PART_COLOURS"]
@@ -35,11 +35,11 @@ def _change_labels(runs: dict) -> list[str]:
 
 def torque_gap_bars(runs: dict, labels: dict[str, str], path=None):
     """Stacked bars of the torque gap's parts: one bar per case and change, the cases side by side in each change."""
-    labels = _plain(labels)
+    labels = plain_labels(labels)
     rows = [(change["change"], name, change["parts_ms"]) for name, data in runs.items() for change in data["changes"]]
     order = {label: i for i, label in enumerate(_change_labels(runs))}
     rows.sort(key=lambda row: order[row[0]])  # stable: the cases in their order within a change
-    figure, axes = _subplots(figsize=(11, 0.42 * len(rows) + 1.7), constrained_layout=True)
+    figure, axes = figure_and_axes(figsize=(11, 0.42 * len(rows) + 1.7), constrained_layout=True)
     for y, (_, _, parts) in enumerate(rows):
         left = 0.0
         for part, colour in PART_COLOURS.items():
@@ -55,14 +55,14 @@ def torque_gap_bars(runs: dict, labels: dict[str, str], path=None):
     axes.set_xlim(0.0, 1.12 * max(sum(parts.values()) for _, _, parts in rows))
     axes.legend(fontsize=7, ncol=len(PART_COLOURS), loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
     axes.grid(axis="x", alpha=0.3)
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def stroke_pin_forces(runs: dict, labels: dict[str, str], colours: dict[str, str], path=None):
     """The pin contact force over time of every stroke, cases overlaid: a row per change, out and in side by side."""
-    labels = _plain(labels)
+    labels = plain_labels(labels)
     changes = _change_labels(runs)
-    figure, axes = _subplots(
+    figure, axes = figure_and_axes(
         len(changes), 2, figsize=(11, 2.4 * len(changes) + 1.0), squeeze=False, constrained_layout=True
     )
     for name, data in runs.items():
@@ -80,14 +80,14 @@ def stroke_pin_forces(runs: dict, labels: dict[str, str], colours: dict[str, str
             axis.legend(fontsize=7)
     for axis in axes[-1]:
         axis.set_xlabel("time from the clutch command [ms]")
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def unrolled_drums(runs: dict, labels: dict[str, str], colours: dict[str, str], path=None):
     """Every groove's sleeve position over the cam angle (thin) and the simulated sleeves (thick), cases overlaid."""
-    labels = _plain(labels)
+    labels = plain_labels(labels)
     grooves = list(dict.fromkeys(groove["name"] for data in runs.values() for groove in data["grooves"]))
-    figure, axes = _subplots(
+    figure, axes = figure_and_axes(
         len(grooves), 1, figsize=(11, 2.2 * len(grooves) + 0.9), squeeze=False, sharex=True, constrained_layout=True
     )
     axes = axes[:, 0]
@@ -111,4 +111,4 @@ def unrolled_drums(runs: dict, labels: dict[str, str], colours: dict[str, str], 
         axis.grid(alpha=0.3)
     axes[0].legend(fontsize=8, loc="upper right")
     axes[-1].set_xlabel("cam angle [deg] (dashed: the groove; thick: the simulated sleeve; dotted: gear positions)")
-    return _finish(figure, path)
+    return saved(figure, path)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .files import save_figure
-from .run_figures import DPI, _line, fixed_margins, new_figure, plain_text, shade_phases
+from .run_figures import DPI, decimated_line, fixed_margins, new_figure, plain_text, shade_phases
 
 __all__ = ["plot_harpoon_shift", "plot_torque_overlay", "plot_minimum_speed"]
 
@@ -30,18 +30,18 @@ def plot_harpoon_shift(result, path=None):
         ("speed_guide_ring", "guide ring", "--"),
         ("speed_motor_1", "motor 1", "-."),
     ):
-        _line(axes[0], t_ms, s[name], label=label, ls=style)
+        decimated_line(axes[0], t_ms, s[name], label=label, ls=style)
     axes[0].set_ylabel("speed [rpm]")
-    _line(axes[1], t_ms, s["coupling_2_torque"], label="coupling 2 (input shaft)")
-    _line(axes[1], t_ms, s["coupling_1_torque"], label="coupling 1 (motor 1)", ls="--")
-    _line(axes[1], t_ms, s["spring_torque"], label="torque springs", ls=":")
+    decimated_line(axes[1], t_ms, s["coupling_2_torque"], label="coupling 2 (input shaft)")
+    decimated_line(axes[1], t_ms, s["coupling_1_torque"], label="coupling 1 (motor 1)", ls="--")
+    decimated_line(axes[1], t_ms, s["spring_torque"], label="torque springs", ls=":")
     axes[1].set_ylabel("torque [N m]")
-    _line(axes[2], t_ms, s["x_s"] * 1e3, label="sleeve x_s")
+    decimated_line(axes[2], t_ms, s["x_s"] * 1e3, label="sleeve x_s")
     axes[2].set_ylabel("sleeve travel [mm]")
     twin = axes[2].twinx()
-    _line(twin, t_ms, s["actuator_force"], label="cylinder force", color="C3", ls="--")
+    decimated_line(twin, t_ms, s["actuator_force"], label="cylinder force", color="C3", ls="--")
     twin.set_ylabel("cylinder force [N]")
-    _line(axes[3], t_ms, s["spring_compression_rate"], label="spring compression rate")
+    decimated_line(axes[3], t_ms, s["spring_compression_rate"], label="spring compression rate")
     axes[3].set_ylabel("compression rate [m/s]")
     axes[3].set_xlabel("time [ms]")
     for i, ax in enumerate(axes):
@@ -67,7 +67,7 @@ def plot_torque_overlay(results, labels, path=None):
     for result, label in zip(results, labels):
         stages = result.series["phase"]
         start = result.time[np.argmax(stages == "4")] if np.any(stages == "4") else 0.0
-        _line(axes, (result.time - start) * 1e3, result.series["coupling_2_torque"], label=plain_text(label))
+        decimated_line(axes, (result.time - start) * 1e3, result.series["coupling_2_torque"], label=plain_text(label))
     axes.set_xlabel("time from the guide-ring contact [ms]")
     axes.set_ylabel("coupling 2 torque [N m]")
     axes.grid(alpha=0.3)

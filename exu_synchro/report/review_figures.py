@@ -19,7 +19,7 @@ from .run_figures import DPI, decimate, fixed_margins, new_figure, plain_text
 __all__ = ["slip_force_meshing", "cam_kinematics", "mechanism_schematic"]
 
 
-def _finish(figure, path):
+def saved(figure, path):
     if path is not None:
         save_figure(figure, path, DPI)
     return figure
@@ -63,7 +63,7 @@ def slip_force_meshing(results, labels: dict[str, str], colours: dict[str, str],
         ax.grid(alpha=0.3)
         ax.set_xlabel("time from the start of the shift [ms]")
     slip_ax.legend(fontsize=8, ncol=min(len(results), 5))
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def _law(case):
@@ -103,7 +103,7 @@ def cam_kinematics(results, labels: dict[str, str], colours: dict[str, str], pat
         "Groove laws at each case's cam speed: s-v-a-j (regular parts; a velocity step is an impulse in a)",
         fontsize=10,
     )
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def mechanism_schematic(path=None):
@@ -150,7 +150,7 @@ def mechanism_schematic(path=None):
         "then the dog teeth mesh",
         fontsize=9,
     )
-    return _finish(figure, path)
+    return saved(figure, path)
 
 
 def _rectangle(x, y, width, height, colour):

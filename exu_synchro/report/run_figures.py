@@ -25,6 +25,7 @@ __all__ = [
     "shade_phases",
     "plain_text",
     "decimate",
+    "decimated_line",
     "fixed_margins",
 ]
 
@@ -84,7 +85,7 @@ def decimate(x, y, columns: int):
     return x[keep], y[keep]
 
 
-def _line(axes, x, y, **style):
+def decimated_line(axes, x, y, **style):
     """``axes.plot`` of a decimated series (:func:`decimate` at the width of ``axes`` in pixels)."""
     columns = int(axes.get_position().width * axes.figure.get_figwidth() * DPI) + 1
     return axes.plot(*decimate(x, y, columns), **style)
@@ -149,17 +150,17 @@ def plot_gearshift(result, path=None):
         figure = new_figure(figsize=(12, 8))
         axes = figure.subplots(2, 2, gridspec_kw=fixed_margins(12, 8))
     speed, travel, force, loads = axes.ravel()
-    _line(speed, t_ms, s["pin_speed"], label="pin (groove entrance)")
-    _line(speed, t_ms, s["sleeve_speed"], label="sleeve", ls="--")
+    decimated_line(speed, t_ms, s["pin_speed"], label="pin (groove entrance)")
+    decimated_line(speed, t_ms, s["sleeve_speed"], label="sleeve", ls="--")
     speed.set_ylabel("axial speed [m/s]")
-    _line(travel, t_ms, s["sleeve_position"] * 1e3, label="sleeve")
-    _line(travel, t_ms, s["groove_lift"] * 1e3, label="groove lift h(theta)", ls=":")
+    decimated_line(travel, t_ms, s["sleeve_position"] * 1e3, label="sleeve")
+    decimated_line(travel, t_ms, s["groove_lift"] * 1e3, label="groove lift h(theta)", ls=":")
     travel.set_ylabel("displacement [mm]")
     for impact in m["impacts"]:
         travel.axvline(impact["time"] * 1e3, color="tab:red", lw=0.6)
     sync = next(p for p in result.phases if p.name == "II")
-    _line(force, t_ms, s["pin_contact_force"], label="pin contact force")
-    _line(force, t_ms, s["fork_force"], label="fork force on the sleeve", ls="--")
+    decimated_line(force, t_ms, s["pin_contact_force"], label="pin contact force")
+    decimated_line(force, t_ms, s["fork_force"], label="fork force on the sleeve", ls="--")
     force.axvline(sync.start * 1e3, color="k", lw=0.6)
     force.set_ylabel("force [N]")
     force.set_title(f"whole shift; peak fork force {m['peak_shift_force']:.0f} N (inset: ring contact)", fontsize=9)
@@ -207,12 +208,14 @@ def _plot_cam_drive(axes, result):
     t_ms = result.time * 1e3
     s = result.series
     m = result.metrics
-    _line(axes, t_ms, s["cam_speed"] * RPM_PER_RAD_S, color="tab:blue", label="cam speed")
+    decimated_line(axes, t_ms, s["cam_speed"] * RPM_PER_RAD_S, color="tab:blue", label="cam speed")
     axes.set_ylabel("cam speed [rpm]", color="tab:blue")
     axes.set_xlabel("time [ms]")
     torques = axes.twinx()
-    _line(torques, t_ms, s["motor_torque"], color="tab:red", ls="--", label="motor torque at the cam")
-    _line(torques, t_ms, s["cam_load_torque"], color="tab:green", ls=":", label="groove load torque h'(theta) F")
+    decimated_line(torques, t_ms, s["motor_torque"], color="tab:red", ls="--", label="motor torque at the cam")
+    decimated_line(
+        torques, t_ms, s["cam_load_torque"], color="tab:green", ls=":", label="groove load torque h'(theta) F"
+    )
     torques.set_ylabel("torque at the cam [N m]")
     shade_phases(axes, result.phases, label=True)
     axes.grid(alpha=0.3)
@@ -233,18 +236,18 @@ def plot_synchronizer(result, path=None):
     s = result.series
     figure = new_figure(figsize=(9, 10))
     axes = figure.subplots(4, 1, sharex=True, gridspec_kw=fixed_margins(9, 10))
-    _line(axes[0], t_ms, s["omega_s"] * RPM_PER_RAD_S, label="sleeve")
-    _line(axes[0], t_ms, s["omega_r"] * RPM_PER_RAD_S, label="ring", ls="--")
-    _line(axes[0], t_ms, s["omega_g"] * RPM_PER_RAD_S, label="gear")
+    decimated_line(axes[0], t_ms, s["omega_s"] * RPM_PER_RAD_S, label="sleeve")
+    decimated_line(axes[0], t_ms, s["omega_r"] * RPM_PER_RAD_S, label="ring", ls="--")
+    decimated_line(axes[0], t_ms, s["omega_g"] * RPM_PER_RAD_S, label="gear")
     axes[0].set_ylabel("speed [rpm]")
-    _line(axes[1], t_ms, s["shift_force"], label="shift force")
-    _line(axes[1], t_ms, s["cone_normal_force"], label="cone normal force (multiplier)", ls="--")
+    decimated_line(axes[1], t_ms, s["shift_force"], label="shift force")
+    decimated_line(axes[1], t_ms, s["cone_normal_force"], label="cone normal force (multiplier)", ls="--")
     axes[1].set_ylabel("force [N]")
-    _line(axes[2], t_ms, s["x_s"] * 1e3, label="sleeve x_s")
-    _line(axes[2], t_ms, s["x_r"] * 1e3, label="ring x_r")
+    decimated_line(axes[2], t_ms, s["x_s"] * 1e3, label="sleeve x_s")
+    decimated_line(axes[2], t_ms, s["x_r"] * 1e3, label="ring x_r")
     axes[2].set_ylabel("displacement [mm]")
-    _line(axes[3], t_ms, s["cone_torque"], label="cone torque on ring")
-    _line(axes[3], t_ms, s["index_torque"], label="index torque (blocker capacity)", ls=":")
+    decimated_line(axes[3], t_ms, s["cone_torque"], label="cone torque on ring")
+    decimated_line(axes[3], t_ms, s["index_torque"], label="index torque (blocker capacity)", ls=":")
     axes[3].set_ylabel("torque [N m]")
     axes[3].set_xlabel("time [ms]")
     for i, ax in enumerate(axes):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..units import RPM_PER_RAD_S
 from .files import save_figure
-from .run_figures import DPI, _line, fixed_margins, new_figure, plain_text, shade_phases
+from .run_figures import DPI, decimated_line, fixed_margins, new_figure, plain_text, shade_phases
 
 __all__ = ["plot_self_energizing", "plot_boost_comparison", "STAGE_NUMBERS"]
 
@@ -49,19 +49,19 @@ def plot_self_energizing(result, path=None):
     s = result.series
     figure = new_figure(figsize=(9, 12))
     axes = figure.subplots(5, 1, sharex=True, gridspec_kw=fixed_margins(9, 12, top=1.1))
-    _line(axes[0], t_ms, s["x_s"] * 1e3, label="sleeve")
-    _line(axes[0], t_ms, s["x_r"] * 1e3, label="ring package", ls="--")
+    decimated_line(axes[0], t_ms, s["x_s"] * 1e3, label="sleeve")
+    decimated_line(axes[0], t_ms, s["x_r"] * 1e3, label="ring package", ls="--")
     axes[0].set_ylabel("displacement [mm]")
-    _line(axes[1], t_ms, s["shift_force"], label="shift force")
-    _line(axes[1], t_ms, s["boost_force"], label="boost force (claw plate)")
-    _line(axes[1], t_ms, s["blocking_force"], label="blocking-teeth force", ls="--")
+    decimated_line(axes[1], t_ms, s["shift_force"], label="shift force")
+    decimated_line(axes[1], t_ms, s["boost_force"], label="boost force (claw plate)")
+    decimated_line(axes[1], t_ms, s["blocking_force"], label="blocking-teeth force", ls="--")
     axes[1].set_ylabel("force [N]")
-    _line(axes[2], t_ms, s["gear_relative_speed"] * RPM_PER_RAD_S, label="clutch gear (relative)")
+    decimated_line(axes[2], t_ms, s["gear_relative_speed"] * RPM_PER_RAD_S, label="clutch gear (relative)")
     axes[2].set_ylabel("speed [rpm]")
-    _line(axes[3], t_ms, s["outer_cone_torque"], label="cone torque on the outer ring")
-    _line(axes[3], t_ms, s["index_torque"], label="index torque", ls=":")
+    decimated_line(axes[3], t_ms, s["outer_cone_torque"], label="cone torque on the outer ring")
+    decimated_line(axes[3], t_ms, s["index_torque"], label="index torque", ls=":")
     axes[3].set_ylabel("torque [N m]")
-    _line(axes[4], t_ms, s["tooth_contact_force"], label="sleeve-gear teeth (all)")
+    decimated_line(axes[4], t_ms, s["tooth_contact_force"], label="sleeve-gear teeth (all)")
     axes[4].set_ylabel("contact force [N]")
     axes[4].set_xlabel("time [ms]")
     for i, ax in enumerate(axes):
@@ -87,8 +87,8 @@ def plot_boost_comparison(with_boost, without_boost, path=None):
     axes = figure.subplots(2, 1, sharex=True, gridspec_kw=fixed_margins(9, 6.5, top=0.5))
     for result, colour, label in ((with_boost, "C0", "with self-energizing"), (without_boost, "C3", "without")):
         t_ms = result.time * 1e3
-        _line(axes[0], t_ms, result.series["x_s"] * 1e3, color=colour, label=label)
-        _line(axes[1], t_ms, result.series["shift_force"], color=colour, label=label)
+        decimated_line(axes[0], t_ms, result.series["x_s"] * 1e3, color=colour, label=label)
+        decimated_line(axes[1], t_ms, result.series["shift_force"], color=colour, label=label)
         sync = next(p for p in result.phases if p.name == "synchronization")
         inside = (result.time >= sync.start) & (result.time <= sync.end)
         integral = result.metrics["time_synchronization_integral"]

@@ -22,7 +22,7 @@ from ..report.files import atomic_write
 from ..report.html_blocks import figure_html, num
 from ..report.html_blocks import table as html_table
 from ..report.run_figures import plain_text
-from .figures import StudyFigure, _figure
+from .figures import StudyFigure, study_figure
 from .report import REPORT_FILE, page, save_report_figures
 
 __all__ = ["write_concept_report", "concept_figures"]
@@ -46,7 +46,7 @@ def concept_figures(result) -> list[StudyFigure]:
     figures = []
     pairs = list(combinations(measures, 2))[:MAX_PAIRS]
     if pairs:
-        figure = _figure(4.2 * min(len(pairs), 3), 3.6 * int(np.ceil(len(pairs) / 3)))
+        figure = study_figure(4.2 * min(len(pairs), 3), 3.6 * int(np.ceil(len(pairs) / 3)))
         for index, (x_measure, y_measure) in enumerate(pairs):
             axes = figure.add_subplot(int(np.ceil(len(pairs) / 3)), min(len(pairs), 3), index + 1)
             for concept in concepts:
@@ -74,7 +74,7 @@ def concept_figures(result) -> list[StudyFigure]:
                 figure,
             )
         )
-    figure = _figure(5.0, 3.0)
+    figure = study_figure(5.0, 3.0)
     axes = figure.add_subplot()
     shares = [result.sensitivity.get(concept, 0.0) * 100.0 for concept in concepts]
     axes.bar([plain_text(c) for c in concepts], shares, color=[colours[c] for c in concepts])

@@ -46,7 +46,7 @@ import numpy as np
 
 from ..comparison.verdicts import VERDICT_METRICS
 from ..report.harpoon_shift_figures import plot_minimum_speed
-from ..report.run_figures import plain_text
+from ..report.run_figures import new_figure, plain_text
 from ..units import split_suffix, unit_label
 
 __all__ = ["StudyFigure", "study_figures", "factor_label", "output_label", "output_scale", "infeasible_mask"]
@@ -67,13 +67,9 @@ class StudyFigure:
     figure: object
 
 
-def _figure(width: float, height: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    figure = Figure(figsize=(width, height), layout="constrained")
-    FigureCanvasAgg(figure)
-    return figure
+def study_figure(width: float, height: float):
+    """A ``width`` x ``height`` inch figure with a constrained layout (``report.run_figures.new_figure``)."""
+    return new_figure(figsize=(width, height), layout="constrained")
 
 
 def _panels(figure, count: int):
@@ -145,7 +141,7 @@ def _grid_figures(spec, grid) -> list[StudyFigure]:
 
 
 def _grid_line(points, factor, output, scale):
-    figure = _figure(6.5, 4.2)
+    figure = study_figure(6.5, 4.2)
     axes = figure.add_subplot()
     good = [p for p in points if output in p]
     x = _values([p["factors"][factor.key] for p in good])
@@ -165,7 +161,7 @@ def _grid_line(points, factor, output, scale):
 def _grid_contours(points, varied, levels, output, scale):
     pairs = [(a, b) for i, a in enumerate(varied) for b in varied[i + 1 :]]
     columns = min(len(pairs), _COLUMNS)
-    figure = _figure(5.2 * columns + 0.8, 4.2 * math.ceil(len(pairs) / columns))
+    figure = study_figure(5.2 * columns + 0.8, 4.2 * math.ceil(len(pairs) / columns))
     middle = {f.key: levels[f.key][len(levels[f.key]) // 2] for f in varied}
     for axes, (first, second) in zip(_panels(figure, len(pairs)), pairs):
         others = [f.key for f in varied if f not in (first, second)]
@@ -233,7 +229,7 @@ def _swing(entry) -> float:
 
 def _tornado(swept, factors, nominal, output, scale):
     order = sorted(swept, key=lambda key: _swing(swept[key]))
-    figure = _figure(7.5, 1.2 + 0.45 * len(order))
+    figure = study_figure(7.5, 1.2 + 0.45 * len(order))
     axes = figure.add_subplot()
     ends = (("at_low", "tab:blue", "lowest level", 0.18), ("at_high", "tab:orange", "highest level", -0.18))
     for row, key in enumerate(order):
@@ -254,7 +250,7 @@ def _tornado(swept, factors, nominal, output, scale):
 
 
 def _sweeps(swept, factors, sweeps, output, scale):
-    figure = _figure(4.2 * min(len(swept), _COLUMNS) + 0.5, 3.4 * math.ceil(len(swept) / _COLUMNS))
+    figure = study_figure(4.2 * min(len(swept), _COLUMNS) + 0.5, 3.4 * math.ceil(len(swept) / _COLUMNS))
     for axes, (key, entry) in zip(_panels(figure, len(swept)), swept.items()):
         y = np.array([np.nan if v is None else v * scale for v in entry["outputs"]])
         slope = entry["log_log_slope"]
@@ -274,7 +270,7 @@ def _sobol_figures(spec, sobol) -> list[StudyFigure]:
     labels = [factor_label(f) for f in spec.factor]
     drawn = []
     for output, indices in sobol["indices"].items():
-        figure = _figure(1.5 + 1.0 * len(labels), 4.0)
+        figure = study_figure(1.5 + 1.0 * len(labels), 4.0)
         axes = figure.add_subplot()
         x = np.arange(len(labels))
         for offset, name, colour in ((-0.2, "S1", "tab:blue"), (0.2, "ST", "tab:orange")):
@@ -308,7 +304,7 @@ def _morris_figures(spec, morris) -> list[StudyFigure]:
     labels = [factor_label(f) for f in spec.factor]
     drawn = []
     for output, measures in morris["measures"].items():
-        figure = _figure(6.5, 4.5)
+        figure = study_figure(6.5, 4.5)
         axes = figure.add_subplot()
         mu_star, sigma = measures["mu_star"], measures["sigma"]
         axes.errorbar(mu_star, sigma, xerr=measures["mu_star_conf"], fmt="o", capsize=3)
@@ -340,7 +336,9 @@ def _sample_figures(spec, table) -> list[StudyFigure]:
             continue
         scale = output_scale(output)
         y = _values(ok[output]) * scale
-        figure = _figure(4.2 * min(len(spec.factor) + 1, _COLUMNS) + 0.5, 3.4 * math.ceil((len(spec.factor) + 1) / 3))
+        figure = study_figure(
+            4.2 * min(len(spec.factor) + 1, _COLUMNS) + 0.5, 3.4 * math.ceil((len(spec.factor) + 1) / 3)
+        )
         histogram, *scatters = _panels(figure, len(spec.factor) + 1)
         histogram.hist(y, bins=max(5, min(50, int(math.sqrt(len(y))))), color="tab:blue", alpha=0.8)
         histogram.set_xlabel(output_label(output))
@@ -380,7 +378,7 @@ def _pareto_figures(result, pareto) -> list[StudyFigure]:
     position = {int(index): k for k, index in enumerate(table["index"])}
     front = [position[index] for index in pareto["front"]]
     scales = [output_scale(output) for output in objectives]
-    figure = _figure(7.5, 5.0)
+    figure = study_figure(7.5, 5.0)
     axes = figure.add_subplot()
     if len(objectives) >= 2:
         x = _values(table[objectives[0]]) * scales[0]
