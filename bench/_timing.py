@@ -31,14 +31,15 @@ def best_of(repeat, *functions, clock=time.perf_counter):
     return [(min(record), statistics.median(record)) for record in times]
 
 
-def time_paths(case_path, build_model, repeat, radau_repeat):
+def time_paths(case_path, build_model, repeat, radau_repeat, clock=time.perf_counter):
     """Time a case on the fast path, on RADAU5 and on the bare Exudyn model of the same size.
 
     The bare model is the same Exudyn system (node, matrices, the C++ items of
     guide contacts and compiled forces, constraint objects) with the simulation's solver
     settings and the same steps over the simulated time, run by Exudyn's
-    ``SolveDynamic`` without any Python callback. Returns the case, the
-    fast-path result, ``{path: (best, median)}`` and the bare model's step count.
+    ``SolveDynamic`` without any Python callback. ``clock`` as in :func:`best_of`.
+    Returns the case, the fast-path result, ``{path: (best, median)}`` and the
+    bare model's step count.
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -53,8 +54,8 @@ def time_paths(case_path, build_model, repeat, radau_repeat):
             ExudynSystem(build_model(case), settings, with_user_function=False).solve_steps_bare(shift_time)
         )
 
-    timings = dict(zip(("bare", "exudyn"), best_of(repeat, bare, lambda: simulate(case))))
-    timings["radau"] = best_of(radau_repeat, lambda: simulate(case, "radau"))[0]
+    timings = dict(zip(("bare", "exudyn"), best_of(repeat, bare, lambda: simulate(case), clock=clock)))
+    timings["radau"] = best_of(radau_repeat, lambda: simulate(case, "radau"), clock=clock)[0]
     return case, result, timings, bare_steps[-1]
 
 

@@ -13,13 +13,17 @@ and fast path are timed in turn so that both see the same machine load. Targets 
 under 1 s and within 2x of
 the bare model; RADAU5 path under 10 s.
 
-    OPENBLAS_NUM_THREADS=1 python bench/shift.py [--repeat N]
+    OPENBLAS_NUM_THREADS=1 python bench/shift.py [--repeat N] [--all] [--cpu]
+
+``--all`` times every shipped robotized case in turn (issue 11 asks each to be
+within 1.5x of its bare model) and prints one table per case.
 
 (OpenBLAS threads can make the 40x40 LU factorizations of RADAU5 much slower on
 a 2-core machine; the library cannot change that after numpy is loaded.)
 """
 
 import argparse
+import time
 from pathlib import Path
 
 # the script's own folder is on sys.path when it runs as `python bench/NAME.py`
@@ -27,7 +31,8 @@ from _timing import print_table, time_paths
 
 from exu_synchro.models.gearshift import build_gearshift_model
 
-CASE = Path(__file__).resolve().parents[1] / "cases" / "robotized_2to3_cycloidal.toml"
+CASES = Path(__file__).resolve().parents[1] / "cases"
+CASE = CASES / "robotized_2to3_cycloidal.toml"
 LABELS = {
     "bare": "bare Exudyn (no Python callbacks)",
     "exudyn": "exudyn: phases, strikes, flank laws",
@@ -37,9 +42,17 @@ LABELS = {
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cpu", action="store_true", help="time this process's CPU, not the wall (shared machine)")
     parser.add_argument("--repeat", type=int, default=3)
-    repeat = parser.parse_args().repeat
-    case, result, timings, bare_steps = time_paths(CASE, build_gearshift_model, repeat, 1)
+    parser.add_argument("--all", action="store_true", help="every shipped robotized case, one table each")
+    arguments = parser.parse_args()
+    for path in sorted(CASES.glob("robotized_*.toml")) if arguments.all else [CASE]:
+        report(path, arguments.repeat, time.process_time if arguments.cpu else time.perf_counter)
+
+
+def report(path, repeat, clock):
+    """Time one case on the three paths and print its table and targets."""
+    case, result, timings, bare_steps = time_paths(path, build_gearshift_model, repeat, 1, clock)
     size = len(build_gearshift_model(case).coordinate_names)
     print(
         f"{case.name}: {size} coordinates, {result.metrics['shift_time'] * 1e3:.1f} ms simulated, "
@@ -49,7 +62,8 @@ def main():
     fast, bare, radau = (timings[key][0] for key in ("exudyn", "bare", "radau"))
     print(
         f"targets: fast < 1 s {'met' if fast < 1.0 else 'NOT met'}; fast within 2x of bare "
-        f"{'met' if fast < 2.0 * bare else 'NOT met'}; radau < 10 s {'met' if radau < 10.0 else 'NOT met'}"
+        f"{'met' if fast < 2.0 * bare else 'NOT met'} (issue 11: 1.5x {'met' if fast < 1.5 * bare else 'NOT met'}); "
+        f"radau < 10 s {'met' if radau < 10.0 else 'NOT met'}"
     )
 
 

@@ -351,4 +351,3 @@ def _merge_unit_mistakes(problems):
     """``(path, reason)`` of every problem, less the "missing" one of a field given under another unit suffix."""
     meant = {twin for *_, twin in problems if twin is not None}
     return [(path, reason) for path, kind, reason, _ in problems if not (kind == "missing" and path in meant)]
-

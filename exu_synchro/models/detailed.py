@@ -27,17 +27,20 @@ against the stand-alone synchronizer:
   gear + ring in rotation; the sleeve rotation stays prescribed.
 
 Simplifications (besides those of seed 000's machine, listed in
-:mod:`exu_synchro.models.synchronizer`): the synchronizer's Jacobian block is
-obtained by forward differences (the pin's is analytic); the fork force that
-presses the cone is the spring-damper force at the pin root, so the pressing
-force lags the cam through the fork compliance exactly as in the simple model.
+:mod:`exu_synchro.models.synchronizer`): the fork force that presses the cone
+is the spring-damper force at the pin root, so the pressing force lags the cam
+through the fork compliance exactly as in the simple model; the laws stay a
+Python force callback (the 40-coordinate body cannot take a compiled force
+function, and the gearshift model's compiled forces are time-free, while the
+film viscosity depends on time). The synchronizer's Jacobian block is analytic
+(:meth:`~exu_synchro.models.synchronizer_laws.SynchronizerLaws.jacobian`,
+checked against central differences in tests/exu_synchro/models/test_detailed_jacobian.py).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .jacobians import add_forward_difference_columns
 from .phase_machine import PHASE_TABLE, seed000_phase_machine
 from .phases import Event, Phase
 from .synchronizer_laws import SynchronizerLaws
@@ -80,8 +83,6 @@ class Seed000Synchronizer:
         self.laws = SynchronizerLaws(case.synchronizer)
         self.gear_speed = parts.sleeve_speed - parts.speed_difference
         self.direction = 1.0 if parts.sleeve_speed > self.gear_speed else -1.0
-        # the sync block of the force depends on the five sync coordinates and, through the fork, the pin root
-        self._dependencies = [parts.root] + list(range(offset, offset + 5))
 
     def relative_angle_coefficients(self):
         """Gear angle relative to the sleeve: ``phi_g - phi_s``."""
@@ -133,10 +134,17 @@ class Seed000Synchronizer:
         return total
 
     def add_jacobian(self, phase: str, t: float, q, v, d_q, d_v):
-        """Forward differences of the synchronizer block in the sync coordinates and the pin root."""
-        add_forward_difference_columns(
-            lambda q_, v_: self.force(phase, t, q_, v_)[self.sync], q, v, self._dependencies, self.sync, d_q, d_v
-        )
+        """Add the analytic derivatives of the synchronizer block (its coordinates and, through the fork force that
+        presses the cone, the pin root and the sleeve)."""
+        parts, sync = self.parts, self.sync
+        fork = parts.fork_force(q, v)
+        block_q, block_v, by_pressing = self.laws.jacobian(phase, t, q[sync], v[sync], _PROBLEM, max(fork, 0.0))
+        d_q[sync, sync] += block_q
+        d_v[sync, sync] += block_v
+        if fork > 0.0:
+            for matrix, coefficient in ((d_q, parts.k_fork), (d_v, parts.c_fork)):
+                matrix[sync, parts.root] += coefficient * by_pressing
+                matrix[sync, parts.xs] -= coefficient * by_pressing
 
     def powers(self, phase: str, t: float, q, v) -> dict[str, float]:
         powers = self.laws.powers(phase, t, q[self.sync], v[self.sync], _PROBLEM, self.pressing_force(q, v))

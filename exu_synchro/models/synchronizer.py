@@ -11,7 +11,9 @@ gear, the axial cone gap is ``h = c_0 - (x_s - x_r)``.
 The phases are those of seed 000's phase machine
 (:mod:`exu_synchro.models.phase_machine`), the forces its laws
 (:mod:`exu_synchro.models.synchronizer_laws`, where the simplifications are
-stated); this module adds the control problem: A, the shift force and the
+stated; each phase's force is their sum as pair laws,
+:mod:`exu_synchro.models.compiled_laws`, which the Exudyn path runs compiled);
+this module adds the control problem: A, the shift force and the
 sleeve speed given; B, the sleeve motion prescribed in phases 1, 3 and 4 and
 the force in 2; C, as B with the slip prescribed to fall linearly to zero in
 phase 2 (the force is then an output). An optional driveline vibration is
@@ -25,12 +27,16 @@ import math
 
 import numpy as np
 
+from .compiled_laws import ARRAY_OPS
 from .jacobians import add_forward_difference_columns
 from .phase_machine import PHASE_TABLE, SEQUENCE, seed000_phase_machine
 from .phases import Constraint, OutputSeries, Phase, PhaseModel, constant_rate, once_per_history
 from .synchronizer_laws import COORDINATES, PHIG, PHIR, PHIS, XR, XS, SynchronizerLaws
 
 __all__ = ["build_synchronizer_model", "synchronizer_outputs", "sleeve_rotation_target", "sleeve_speed_at"]
+
+#: the named powers of the phase laws (every one present in every phase, zero where it does not act)
+POWER_NAMES = ("splash", "sliding", "shift_force", "cone")
 
 
 def sleeve_speed_at(case, t: float) -> float:
@@ -122,20 +128,19 @@ def build_synchronizer_model(case) -> PhaseModel:
             ("sleeve_rotation",) + (("sleeve_axial",) if _sleeve_prescribed(phase, problem) else ()) + active[phase]
         )
 
-    def force_function(phase):
-        def force(t, q, v):
-            return laws.force(phase, t, q, v, problem)
-
-        return force
+    phase_laws = laws.phase_laws(problem, SEQUENCE)
 
     def jacobian_function(phase):
-        """Forward differences of the phase's laws, given to Exudyn (its own differences are not mirror-symmetric)."""
-        force = force_function(phase)
+        """Forward differences of the phase's laws, for RADAU5 and for Exudyn's Newton when it refreshes its Jacobian
+        (Exudyn's own differences are not mirror-symmetric). Measured: with the analytic
+        :meth:`SynchronizerLaws.jacobian` (mirror-symmetric too) a mirrored RADAU5 run of problem A drifts from the
+        original by 1e-8 relative, from round-off in its reduced coordinates (a null-space basis that mixes axial
+        and angular coordinates); with these it stays within the 1e-9 of tests/.../test_mirror_symmetry.py."""
 
         def jacobian(t, q, v):
             d_q, d_v = np.zeros((5, 5)), np.zeros((5, 5))
             add_forward_difference_columns(
-                lambda q_, v_: np.asarray(force(t, q_, v_)), q, v, range(5), slice(None), d_q, d_v
+                lambda q_, v_: np.asarray(laws.force(phase, t, q_, v_, problem)), q, v, range(5), slice(None), d_q, d_v
             )
             return d_q, d_v
 
@@ -146,7 +151,7 @@ def build_synchronizer_model(case) -> PhaseModel:
         name: Phase(
             name,
             active[name],
-            force_function(name),
+            phase_laws[name],
             machine.events[name],
             descriptions[name],
             machine.entry_hooks.get(name),
@@ -156,7 +161,7 @@ def build_synchronizer_model(case) -> PhaseModel:
     }
 
     def power_terms(t, q, v, phase):
-        return laws.powers(phase, t, q, v, problem)
+        return phase_laws[phase].powers(t, q, v, POWER_NAMES)
 
     mass = np.diag([case.sleeve.mass, case.sleeve.inertia, case.ring.mass, case.ring.inertia, case.gear.inertia])
     initial_velocities = np.array([0.0, sleeve_speed_at(case, 0.0), 0.0, case.ring.initial_speed, case.gear.speed])
@@ -170,6 +175,7 @@ def build_synchronizer_model(case) -> PhaseModel:
         initial_phase="1a",
         end_time=case.simulation.end_time,
         power_terms=power_terms,
+        stacked_power_terms=True,
         outputs=synchronizer_outputs(phases, laws, problem),
     )
 
@@ -186,7 +192,7 @@ def synchronizer_outputs(phases, laws: SynchronizerLaws, problem: str) -> tuple:
 
     @once_per_history
     def table_force(history):
-        return np.array([laws.shift_force(t) for t in history.time])
+        return laws.shift_force(history.time, ARRAY_OPS)
 
     @once_per_history
     def in_prescribed_slip(history):
@@ -204,10 +210,15 @@ def synchronizer_outputs(phases, laws: SynchronizerLaws, problem: str) -> tuple:
         return np.where(prescribed, history.multipliers["sleeve_axial"], normal_force(history))
 
     def cone_torque(history):
-        t, q, v, phase = history.time, history.positions, history.velocities, history.phase_names()
-        torque = np.zeros_like(t)
-        for i in range(t.size):
-            torque[i] = laws.components(phase[i], t[i], q[i], v[i], problem)["cone"][PHIR]
+        names = history.phase_names()
+        torque = np.zeros_like(history.time)
+        for name in np.unique(names):
+            samples = names == name
+            q, v = history.positions[samples].T, history.velocities[samples].T
+            for law in phases[name].force.pair_laws:
+                if law.name == "cone":
+                    # the law's second pair is (phi_s, phi_r): the ring takes minus its force
+                    torque[samples] -= law.forces(history.time[samples], q, v)[0][1]
         return torque + history.multipliers["cone_stick"] - history.multipliers["cone_slip_prescribed"]
 
     def prescribed_slip_power(history):

@@ -14,13 +14,13 @@ Paffoni's film thickness is the axial clearance, as the seed applies it
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..physics import friction
+from .compiled_laws import SCALAR_OPS, PairLaw, PhaseLaws
 
 __all__ = ["COORDINATES", "XS", "PHIS", "XR", "PHIR", "PHIG", "OilViscosity", "SynchronizerLaws", "shift_force_applied"]
 
@@ -34,23 +34,46 @@ _DRY_PHASES = ("1f", "2", "3a")
 class OilViscosity:
     """The dynamic viscosity [Pa s] of a case's oil at time ``t``: the temperature rises linearly over the stated
     time (Walther's law, :func:`~exu_synchro.physics.friction.kinematic_viscosity_walther`); the last value is
-    kept, as a step evaluates its laws several times at one time."""
+    kept, as a step evaluates its laws several times at one time. ``t`` may be an array of sample times."""
 
     def __init__(self, oil):
         self.oil = oil
         self._last = (None, 0.0)
 
-    def __call__(self, t: float) -> float:
+    def __call__(self, t):
+        if np.ndim(t) > 0:
+            return self.oil.density_kg_m3 * self._kinematic(np.minimum(t / self.oil.temperature_rise_time, 1.0)) * 1e-6
         if t == self._last[0]:
             return self._last[1]
-        oil = self.oil
-        rise = oil.temperature_rise_C * min(t / oil.temperature_rise_time, 1.0)
-        nu = friction.kinematic_viscosity_walther(
-            oil.temperature_C + rise, oil.viscosity_mm2s, oil.temperature_C, oil.walther_slope
-        )
-        value = oil.density_kg_m3 * float(nu) * 1e-6
+        value = self.oil.density_kg_m3 * float(self._kinematic(min(t / self.oil.temperature_rise_time, 1.0))) * 1e-6
         self._last = (t, value)
         return value
+
+    def _kinematic(self, rise_fraction):
+        """Kinematic viscosity [mm^2/s] after ``rise_fraction`` of the temperature rise."""
+        oil = self.oil
+        return friction.kinematic_viscosity_walther(
+            oil.temperature_C + oil.temperature_rise_C * rise_fraction,
+            oil.viscosity_mm2s,
+            oil.temperature_C,
+            oil.walther_slope,
+        )
+
+    def compiled(self, t, ops):
+        """The same law built from ``t`` in a compiled medium (``ops`` with ``exp``, ``log``, ``minimum``).
+
+        Walther's ``log10 log10(nu + s) = A - B log10(T)`` through the reference
+        point ``(T_ref, nu_ref)`` reads ``nu = 10^(L_ref (T_ref / T)^B) - s`` with
+        ``L_ref = log10(nu_ref + s)``; tests check it against :meth:`__call__`.
+        """
+        oil = self.oil
+        reference_k = oil.temperature_C + 273.15
+        temperature_k = reference_k + oil.temperature_rise_C * ops.minimum(t / oil.temperature_rise_time, 1.0)
+        shift = friction._WALTHER_SHIFT_MM2S  # the law's own constant (ASTM D341)
+        reference_log = math.log10(oil.viscosity_mm2s + shift)
+        ratio_power = ops.exp(oil.walther_slope * (math.log(reference_k) - ops.log(temperature_k)))
+        nu = ops.exp(math.log(10.0) * reference_log * ratio_power) - shift
+        return oil.density_kg_m3 * nu * 1e-6
 
 
 @dataclass
@@ -93,32 +116,40 @@ class SynchronizerLaws:
             friction.viscous_drag_torque(1.0, self.radius, self.contact_length, 1.0, 1.0)
         )
         self._viscosity = OilViscosity(case.oil)
+        self._last_shift_force = (None, 0.0)
 
-    # -- scalar laws ------------------------------------------------------------
-    def shift_force(self, t: float) -> float:
-        """Shift force of the case's table [N] (piecewise linear, held after the last point)."""
+    # -- laws in any medium (``ops``: compiled_laws.SCALAR_OPS, ARRAY_OPS or compiled expressions) ----------------
+    def shift_force(self, t, ops=SCALAR_OPS):
+        """Shift force of the case's table [N] (piecewise linear, held after the last point).
+
+        The last float evaluation is kept, as a step's events ask several times at one time.
+        """
         times, values = self.force_times, self.force_values
         if not times:
             raise ValueError("this synchronizer has no shift-force table (it is pressed by the fork)")
-        index = bisect.bisect_right(times, t)
-        if index >= len(times):
-            return values[-1]
-        if index == 0:
-            return values[0]
-        fraction = (t - times[index - 1]) / (times[index] - times[index - 1])
-        return values[index - 1] + fraction * (values[index] - values[index - 1])
+        if ops is SCALAR_OPS and t == self._last_shift_force[0]:
+            return self._last_shift_force[1]
+        force = values[-1]
+        for index in range(len(times) - 1, 0, -1):
+            fraction = (t - times[index - 1]) / (times[index] - times[index - 1])
+            segment = values[index - 1] + fraction * (values[index] - values[index - 1])
+            force = ops.where(t < times[index], segment, force)
+        force = ops.where(t < times[0], values[0], force)
+        if ops is SCALAR_OPS:
+            self._last_shift_force = (t, force)
+        return force
 
-    def dynamic_viscosity(self, t: float) -> float:
+    def dynamic_viscosity(self, t, ops=SCALAR_OPS):
         """Oil dynamic viscosity [Pa s] with the temperature rising linearly over the stated time."""
-        return self._viscosity(t)
+        return self._viscosity.compiled(t, ops) if ops.compiled else self._viscosity(t)
 
     def gap(self, q) -> float:
         return self.c0 - (q[XS] - q[XR])
 
-    def dry_torque(self, slip: float, normal_force: float) -> float:
+    def dry_torque(self, slip, normal_force, ops=SCALAR_OPS):
         """Dry cone torque on the ring [N m], with the sign of the slip omega_s - omega_r."""
-        mu = friction.regularized_coulomb(self.mu, slip, self.regularization)
-        return float(friction.dry_cone_torque(mu, self.radius, self.alpha, normal_force))
+        mu = friction.regularized_coulomb(self.mu, slip, self.regularization, ops)
+        return friction.dry_cone_torque(mu, self.radius, self.alpha, normal_force)
 
     def index_torque(self, axial_force: float) -> float:
         """Largest torque the blocker chamfers hold: (1 - mu tan b)/(mu + tan b) R_ch F (seed 3.24)."""
@@ -128,28 +159,92 @@ class SynchronizerLaws:
         """Axial force pressing the cone [N]: ``pressing`` if given (the fork), else the table force."""
         return self.shift_force(t) if pressing is None else pressing
 
+    @staticmethod
+    def regime(phase: str, problem: str) -> str | None:
+        """The cone's regime in ``phase``: ``"film"``, ``"mixed"``, ``"dry"`` or ``None`` (no applied cone law)."""
+        if phase in _FILM_PHASES:
+            return "mixed" if phase == "1e" else "film"
+        if phase in _DRY_PHASES and not (phase == "2" and problem == "C"):
+            return "dry"
+        return None
+
+    def cone_forces(self, regime: str, t, gap, approach, slip, pressing, ops=SCALAR_OPS) -> tuple:
+        """(axial film force on the ring [N], cone torque on the ring [N m]) in a ``regime``.
+
+        ``gap`` is the axial clearance ``c_0 - (x_s - x_r)``, ``approach`` its
+        closing rate ``x_s' - x_r'``, ``slip`` ``omega_s - omega_r`` and
+        ``pressing`` the axial force on the cone of the mixed and dry regimes.
+        """
+        if regime == "dry":
+            return 0.0, self.dry_torque(slip, pressing, ops)
+        eta = self.dynamic_viscosity(t, ops)
+        share = 0.0
+        if regime == "mixed":
+            share = ops.minimum(ops.maximum(1.0 - gap / self.h_mix, 0.0), 1.0)
+            gap = self.h_mix
+        axial = (1.0 - share) * self.film_force_coefficient * eta * approach / gap**3
+        torque = (1.0 - share) * self.film_torque_coefficient * eta * slip / gap
+        if regime == "mixed":
+            torque = torque + share * self.dry_torque(slip, pressing, ops)
+        return axial, torque
+
     def cone_loads(self, phase: str, t: float, q, v, problem: str, pressing=None):
         """(axial film force on the ring [N], cone torque on the ring [N m]) in ``phase``.
 
         ``pressing`` is the axial force on the sleeve when it is not the case's
         force table (a gearshift: the fork spring force).
         """
-        slip = v[PHIS] - v[PHIR]
-        if phase in _FILM_PHASES:
-            eta = self.dynamic_viscosity(t)
-            gap = self.gap(q)
-            share = 0.0
-            if phase == "1e":
-                share = friction.mixed_friction_share(gap, self.h_mix)
-                gap = self.h_mix
-            axial = (1.0 - share) * self.film_force_coefficient * eta * (v[XS] - v[XR]) / gap**3
-            torque = (1.0 - share) * self.film_torque_coefficient * eta * slip / gap
-            if share > 0.0:
-                torque += share * self.dry_torque(slip, self.pressing_force(t, pressing))
-            return axial, torque
-        if phase in _DRY_PHASES and not (phase == "2" and problem == "C"):
-            return 0.0, self.dry_torque(slip, self.pressing_force(t, pressing))
-        return 0.0, 0.0
+        regime = self.regime(phase, problem)
+        if regime is None:
+            return 0.0, 0.0
+        force = self.pressing_force(t, pressing) if regime != "film" else None
+        return self.cone_forces(regime, t, self.gap(q), v[XS] - v[XR], v[PHIS] - v[PHIR], force)
+
+    # -- the laws as compiled phase forces ----------------------------------------
+    def phase_laws(self, problem: str, phases) -> dict:
+        """The stand-alone synchronizer's phase forces: name in ``phases`` -> ``compiled_laws.PhaseLaws``.
+
+        The same laws as :meth:`force` as pair laws (:mod:`exu_synchro.models.compiled_laws`),
+        named as in :meth:`powers`: splash and sliding in every phase, the table
+        force where it acts, the cone in its regime (pressed by the table force).
+        """
+        splash = self.splash
+
+        def splash_law(t, d, d_dot, ops):
+            return tuple(-splash[index] * rate for index, rate in zip((PHIS, PHIR, PHIG), d_dot))
+
+        def sliding_law(t, d, d_dot, ops):
+            return tuple(
+                -force * ops.tanh(rate / _SLIDING_REGULARIZATION_M_S) for force, rate in zip(self.sliding, d_dot)
+            )
+
+        def shift_law(t, d, d_dot, ops):
+            return (self.shift_force(t, ops),)
+
+        def cone_law(regime):
+            def law(t, d, d_dot, ops):
+                pressing = self.shift_force(t, ops) if regime != "film" else None
+                axial, torque = self.cone_forces(regime, t, self.c0 - d[0], d_dot[0], d_dot[1], pressing, ops)
+                return -axial, -torque
+
+            return PairLaw(((XS, XR), (PHIS, PHIR)), law, "cone")
+
+        always = (
+            PairLaw(((PHIS, None), (PHIR, None), (PHIG, None)), splash_law, "splash"),
+            PairLaw(((XS, None), (XR, None)), sliding_law, "sliding"),
+        )
+        shift = PairLaw(((XS, None),), shift_law, "shift_force")
+        cones = {regime: cone_law(regime) for regime in ("film", "mixed", "dry")}
+        laws = {}
+        for phase in phases:
+            regime = self.regime(phase, problem)
+            laws[phase] = PhaseLaws(
+                len(COORDINATES),
+                always
+                + ((shift,) if shift_force_applied(phase, problem) else ())
+                + ((cones[regime],) if regime else ()),
+            )
+        return laws
 
     # -- generalized forces ------------------------------------------------------
     def force(self, phase: str, t: float, q, v, problem: str, pressing=None) -> list:
@@ -165,6 +260,70 @@ class SynchronizerLaws:
             torque - splash[PHIR] * v[PHIR],
             -splash[PHIG] * v[PHIG],
         ]
+
+    def jacobian(self, phase: str, t: float, q, v, problem: str, pressing=None) -> tuple:
+        """Analytic ``(dQ/dq, dQ/dv, dQ/dF)`` of :meth:`force` (5 x 5, 5 x 5, 5): ``F`` the pressing force.
+
+        The cone loads are functions of the gap ``c_0 - x_s + x_r``, the approach
+        ``x_s' - x_r'``, the slip ``phi_s' - phi_r'`` and the pressing force; their
+        partial derivatives are chained onto the coordinates (the mixed share's
+        clip has zero slope outside ``0 < s < 1``).
+        """
+        d_q, d_v, d_pressing = np.zeros((5, 5)), np.zeros((5, 5)), np.zeros(5)
+        for index, force in zip((XS, XR), self.sliding):
+            d_v[index, index] = (
+                -force / _SLIDING_REGULARIZATION_M_S * (1.0 - math.tanh(v[index] / _SLIDING_REGULARIZATION_M_S) ** 2)
+            )
+        for index in (PHIS, PHIR, PHIG):
+            d_v[index, index] = -self.splash[index]
+        regime = self.regime(phase, problem)
+        if regime is None:
+            return d_q, d_v, d_pressing
+        slip, approach = v[PHIS] - v[PHIR], v[XS] - v[XR]
+        # (d/d gap, d/d approach, d/d slip, d/d pressing) of the axial film force and of the cone torque
+        if regime != "film":
+            normal = self.pressing_force(t, pressing)
+            mu = friction.regularized_coulomb(self.mu, slip, self.regularization)
+            slope = friction.regularized_coulomb_slope(self.mu, slip, self.regularization)
+            dry = (
+                friction.cone_torque_lever(slope, self.radius, self.alpha) * normal,
+                friction.cone_torque_lever(mu, self.radius, self.alpha),
+            )
+        if regime == "dry":
+            d_axial, d_torque = (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, dry[0], dry[1])
+        else:
+            eta, gap = self.dynamic_viscosity(t), self.gap(q)
+            axial_rate, torque_rate = self.film_force_coefficient * eta, self.film_torque_coefficient * eta
+            if regime == "film":
+                d_axial = (-3.0 * axial_rate * approach / gap**4, axial_rate / gap**3, 0.0, 0.0)
+                d_torque = (-torque_rate * slip / gap**2, 0.0, torque_rate / gap, 0.0)
+            else:
+                h = self.h_mix
+                share = friction.mixed_friction_share(gap, h)
+                share_slope = -1.0 / h if 0.0 < 1.0 - gap / h < 1.0 else 0.0
+                dry_torque = self.dry_torque(slip, normal)
+                d_axial = (-share_slope * axial_rate * approach / h**3, (1.0 - share) * axial_rate / h**3, 0.0, 0.0)
+                d_torque = (
+                    share_slope * (dry_torque - torque_rate * slip / h),
+                    0.0,
+                    (1.0 - share) * torque_rate / h + share * dry[0],
+                    share * dry[1],
+                )
+        # the sleeve takes -axial and -torque, the ring +axial and +torque
+        for row, sign, (by_gap, by_approach, by_slip, by_pressing) in (
+            (XS, -1.0, d_axial),
+            (XR, 1.0, d_axial),
+            (PHIS, -1.0, d_torque),
+            (PHIR, 1.0, d_torque),
+        ):
+            d_q[row, XS] -= sign * by_gap
+            d_q[row, XR] += sign * by_gap
+            d_v[row, XS] += sign * by_approach
+            d_v[row, XR] -= sign * by_approach
+            d_v[row, PHIS] += sign * by_slip
+            d_v[row, PHIR] -= sign * by_slip
+            d_pressing[row] += sign * by_pressing
+        return d_q, d_v, d_pressing
 
     def powers(self, phase: str, t: float, q, v, problem: str, pressing=None) -> dict[str, float]:
         """Power [W] each force group supplies (negative: dissipated); ``components . v`` in scalars."""

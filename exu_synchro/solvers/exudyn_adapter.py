@@ -2,32 +2,31 @@
 
 :class:`ExudynSystem` realises a :class:`~exu_synchro.models.phases.PhaseModel` as
 
-- one ``NodeGenericODE2`` holding all generalized coordinates,
-- one ``ObjectGenericODE2`` with the constant mass, stiffness and damping matrices (assembled in C++) and, when
-  the model has applied forces, one Python ``forceUserFunction`` that evaluates the current phase's forces,
+- one ``NodeGenericODE2`` holding all generalized coordinates and one ``ObjectGenericODE2`` with the constant mass,
+  stiffness and damping matrices; its ``forceUserFunction`` is, per phase, none, the phase's
+  :class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled to an Exudyn symbolic expression (models of up to
+  six coordinates: longer symbolic vectors abort Exudyn) or a Python callback of the phase's ``force``,
 - one ``CoordinateVectorConstraint`` per constraint of the catalogue, switched with ``activeConnector`` and driven
   through its ``offset``,
-- per :class:`~exu_synchro.models.phases.GuideContacts`: a guide coordinate (its own node, not a model coordinate)
-  held on the guide motion by a ``CoordinateConstraint`` whose offset is the motion compiled to an Exudyn symbolic
-  expression, and one ``CoordinateSpringDamperExt`` with limit stops at ``-/+ backlash/2`` per contact (its data
-  node holds the contact state, which Exudyn updates after each Newton solve and iterates on when it changed). So
-  the flank law and the groove motion run in C++: no Python is called per step for them,
-- per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its coordinates (a ``NodePoint``, tied
+- per :class:`~exu_synchro.models.phases.GuideContacts`: a guide coordinate (its own node) held on the guide motion
+  by a ``CoordinateConstraint`` whose offset is the motion compiled to a symbolic expression, and one
+  ``CoordinateSpringDamperExt`` with limit stops at ``-/+ backlash/2`` per contact (its data node holds the contact
+  state, which Exudyn updates after each Newton solve and iterates on when it changed),
+- per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its coordinates (a ``NodePoint`` tied
   to them by ``CoordinateConstraint`` objects) and a ``CartesianSpringDamper`` on the copy whose spring force is the
-  law compiled to an Exudyn symbolic expression (Exudyn's symbolic vectors longer than six entries abort, so a law of
-  the 40-coordinate body cannot be compiled on the body itself), active in the force's phases.
+  compiled law, active in the force's phases (a law on the 40-coordinate body could not be compiled).
 
-The Python force callback is attached only while the current phase has applied forces (``Phase.force`` not
-``None``). Exudyn's notes printed on import are kept out of the user's output (a setting that changes a run is
-passed on as a warning), and no window is ever opened. Exudyn's own ``SolveDynamic`` cannot stop at an event, so
-the adapter exposes single steps of its implicit generalized-alpha solver (``MainSolverImplicitSecondOrder``) plus
-save/restore of the full state; the event location lives in :mod:`exu_synchro.solvers.exudyn_loop`.
+Compiled items call no Python per step. Exudyn's notes printed on import are kept out of the user's output (a
+setting that changes a run is passed on as a warning), and no window is ever opened. Exudyn's ``SolveDynamic``
+cannot stop at an event, so the adapter exposes single steps of its generalized-alpha solver
+(``MainSolverImplicitSecondOrder``) plus save/restore of the full state; the event location lives in
+:mod:`exu_synchro.solvers.exudyn_loop`.
 
 Measured pitfalls of Exudyn 1.13 (docs/gearshift.md, docs/synchronizer.md): the time handed to the solver for a step
 is its end time, so rheonomic offsets are set for ``t + h`` before the step; the Jacobian is refreshed at every
-constraint switch (``solverSignalJacobianUpdate``) because modified Newton would otherwise converge to a wrong
-solution. Exudyn's consistent initial accelerations leave out the prescribed accelerations of rheonomic constraints
-and guides: they are written in (tests/exu_synchro/solvers/test_switch_restarts.py).
+constraint switch (``solverSignalJacobianUpdate``), else modified Newton converges to a wrong solution. Exudyn's
+consistent initial accelerations leave out the prescribed accelerations of rheonomic constraints and guides: they
+are written in (tests/exu_synchro/solvers/test_switch_restarts.py).
 """
 
 from __future__ import annotations
@@ -37,21 +36,23 @@ import io
 import math
 import warnings
 from collections.abc import Sequence
-from types import SimpleNamespace
 from typing import NamedTuple
 
 import numpy as np
 
+from ..models.compiled_laws import PhaseLaws
 from ..models.phases import StepState, hold
 from .history import SimulationError
 from .settings import SolverSettings
 from .switching import project_velocities
+from .symbolic_laws import record_phase_laws, symbolic_operations
 
 _import_notes = io.StringIO()
 with contextlib.redirect_stdout(_import_notes):
     import exudyn as exu
     import exudyn.itemInterface as items
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
+    from exudyn.itemInterface import userFunctionArgsDict
 
 __all__ = ["ExudynSystem", "SolverSettings"]
 
@@ -62,29 +63,16 @@ for _note in _import_notes.getvalue().splitlines():
         warnings.warn(f"Exudyn: {_note.strip().removeprefix('NOTE: ')}", stacklevel=1)
 
 
-def _symbolic_real(value):
-    return value if isinstance(value, exu.symbolic.Real) else exu.symbolic.Real(float(value))
+#: the operations of guide motions and compiled laws as Exudyn symbolic expressions
+_SYMBOLIC_OPS = symbolic_operations(exu.symbolic)
 
 
-#: the operations of a guide motion (:data:`~exu_synchro.models.phases.GuideMotion`) as Exudyn symbolic expressions
-_SYMBOLIC_OPS = SimpleNamespace(
-    sin=exu.symbolic.sin,
-    cos=exu.symbolic.cos,
-    where=lambda condition, if_true, if_false: exu.symbolic.IfThenElse(
-        condition, _symbolic_real(if_true), _symbolic_real(if_false)
-    ),
-    minimum=lambda a, b: exu.symbolic.min(_symbolic_real(a), _symbolic_real(b)),
-    maximum=lambda a, b: exu.symbolic.max(_symbolic_real(a), _symbolic_real(b)),
-    exp=exu.symbolic.exp,
-    abs=exu.symbolic.abs,
-    sign=exu.symbolic.sign,
-)
+#: the longest coordinate vector of a compiled force on the body (longer symbolic vectors abort Exudyn)
+_COMPILED_BODY_SIZE = 6
 
-
-#: modified Newton's Jacobian refresh threshold with guide contacts: Exudyn's 0.5 keeps a Jacobian
-#: from before a limit stop changed its contact state (measured: 8 iterations at a contraction of
-#: 0.18 per step after a pin node met a flank); the Python flank law keeps Exudyn's default, with
-#: which its results were validated
+#: modified Newton's Jacobian refresh threshold with guide contacts: Exudyn's 0.5 keeps a Jacobian from before a
+#: limit stop changed its contact state (measured: 8 iterations at a contraction of 0.18 per step after a pin node
+#: met a flank); the Python flank law keeps Exudyn's default, with which its results were validated
 _GUIDE_CONTACT_JACOBIAN_REFRESH = 0.1
 
 
@@ -112,8 +100,7 @@ def _simulation_settings(settings: SolverSettings, end_time: float, steps: int, 
 
 
 class _Snapshot(NamedTuple):
-    """A saved solver state: Exudyn's system state (coordinates, velocities, multipliers, data such as contact
-    states), the accelerations, the time and whether the next step restarts the recursion."""
+    """A saved solver state: Exudyn's system state, the accelerations, the time, whether the next step restarts."""
 
     state: list
     accelerations: np.ndarray
@@ -129,8 +116,7 @@ class ExudynSystem:
     model : PhaseModel
     settings : SolverSettings
     with_user_function : bool
-        ``False`` builds the same system without the Python force callback (the bare baseline of the
-        benchmarks); the guide contacts are C++ items and stay.
+        ``False``: no Python force callback (the bare baseline of the benchmarks); compiled items stay.
     """
 
     def __init__(self, model, settings: SolverSettings, with_user_function: bool = True):
@@ -189,6 +175,12 @@ class ExudynSystem:
         self._compiled = [
             self._add_compiled_force(compiled, ground, ground_coordinate) for compiled in model.compiled_forces
         ]
+        #: phase -> its PhaseLaws compiled into the body's force function (models of up to six coordinates)
+        self._compiled_phase_forces = {
+            name: self._compile_phase_laws(phase.force)
+            for name, phase in model.phases.items()
+            if isinstance(phase.force, PhaseLaws) and n <= _COMPILED_BODY_SIZE
+        }
         mbs.Assemble()
         self._ae_index = {name: mbs.systemData.GetObjectLTGAE(obj)[0] for name, obj in self._constraint_objects.items()}
         self._guides = [(mbs.systemData.GetNodeLTGODE2(guide)[0], motion) for guide, motion in self._guides]
@@ -203,7 +195,8 @@ class ExudynSystem:
         #: width [s] of every event bracket (the located time's uncertainty)
         self.bracket_widths = []
         self._mode = "restart"
-        self._rheonomic = False
+        #: (constraint object, target, activation time, activation value) of the active moving targets
+        self._moving = []
         self._observer = None
         self._step_start = 0.0
         mbs.SetPreStepUserFunction(self._pre_step)
@@ -305,25 +298,32 @@ class ExudynSystem:
         def spring_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
             # the connector applies minus its spring force to the copy: hand it minus the law
             forces = list(compiled.law(displacement, velocity, _SYMBOLIC_OPS)) + [0.0] * (3 - count)
-            return [-_symbolic_real(force) for force in forces]
+            return [-_SYMBOLIC_OPS.real(force) for force in forces]
 
         function = CreateSymbolicUserFunction(mbs, spring_force, "springForceUserFunction", connector)
         mbs.SetObjectParameter(connector, "springForceUserFunction", function)
         self._symbolic_functions.append(function)
         return connector, compiled, copy
 
+    def _compile_phase_laws(self, laws: PhaseLaws):
+        """The body's force function summing a phase's pair laws, compiled (no Python called in the phase)."""
+        interface = userFunctionArgsDict["ObjectGenericODE2,forceUserFunction"]
+        record = record_phase_laws(exu.symbolic, _SYMBOLIC_OPS, laws, self.model.size, self.mbs, interface)
+        function = exu.symbolic.UserFunction()
+        function.SetUserFunctionFromDict(self.mbs, record, "forceUserFunction", self._body, "None")
+        self._symbolic_functions.append(function)
+        return function
+
     # ----------------------------------------------------------------- forces
     def _force_callback(self, mbs, t, item_number, q, q_t):
         self.force_calls += 1
-        # Exudyn hands lists and converts a returned list faster than an array (measured: the
-        # conversions are most of a call's cost, 2-4 of 6-10 us)
+        # Exudyn converts a returned list faster than an array (measured: 2-4 of a call's 6-10 us)
         n = self.model.size
         force = self._phase_force(t, np.fromiter(q, float, n), np.fromiter(q_t, float, n))
         return force.tolist() if isinstance(force, np.ndarray) else force
 
     def _jacobian_callback(self, mbs, t, item_number, q, q_t, factor_q, factor_v):
-        # Exudyn wants the derivative of the left-hand side (-Q) scaled by its two factors;
-        # the constant stiffness and damping matrices are added by Exudyn itself.
+        # the derivative of the left-hand side (-Q) scaled by the two factors; Exudyn adds K and D itself
         n = self.model.size
         d_q, d_v = self.model.phases[self.phase].jacobian(t, np.fromiter(q, float, n), np.fromiter(q_t, float, n))
         return -(factor_q * d_q + factor_v * d_v)
@@ -332,20 +332,22 @@ class ExudynSystem:
         """Attach the Python force (and Jacobian) callback only while ``phase`` has applied forces."""
         current = self.model.phases[phase]
         wanted = (0, 0)
-        if self._with_user_function and current.force is not None:
-            wanted = (self._force_callback, self._jacobian_callback if current.jacobian is not None else 0)
+        jacobian = self._jacobian_callback if current.jacobian is not None else 0
+        if phase in self._compiled_phase_forces:
+            # the model's Jacobian, called only when Newton refreshes it: Exudyn's own differences of the compiled
+            # force are not mirror-symmetric (tests/exu_synchro/models/test_mirror_symmetry.py)
+            wanted = (self._compiled_phase_forces[phase], jacobian)
+        elif self._with_user_function and current.force is not None:
+            wanted = (self._force_callback, jacobian)
         self._phase_force = current.force
-        if wanted != self._callbacks:
+        if any(new is not old for new, old in zip(wanted, self._callbacks)):
             self.mbs.SetObjectParameter(self._body, "forceUserFunction", wanted[0])
             self.mbs.SetObjectParameter(self._body, "jacobianUserFunction", wanted[1])
             self._callbacks = wanted
 
     # ------------------------------------------------------------ constraints
     def activate(self, phase: str, t: float, activation_values: dict[str, float]):
-        """Switch to ``phase``: its constraints become active with the given activation values.
-
-        Constraints that stay active keep their activation time and value (a prescribed motion goes on).
-        """
+        """Switch to ``phase``: new constraints start at the given values; staying ones keep theirs (motions go on)."""
         wanted = self.model.phases[phase].constraints
         for name, obj in self._constraint_objects.items():
             is_wanted = name in wanted
@@ -360,7 +362,12 @@ class ExudynSystem:
         for connector, compiled, _ in self._compiled:
             self.mbs.SetObjectParameter(connector, "activeConnector", phase in compiled.phases)
         # only a moving target needs its offset written before every step
-        self._rheonomic = any(self.model.constraints[name].target is not hold for name in self._active)
+        constraints = self.model.constraints
+        self._moving = [
+            (self._constraint_objects[name], constraints[name].target, *start)
+            for name, start in self._active.items()
+            if constraints[name].target is not hold
+        ]
         self.set_offsets(t)
         self.restart()
 
@@ -373,8 +380,7 @@ class ExudynSystem:
         return {name: self.model.constraints[name].target(t, t0, y0) for name, (t0, y0) in self._active.items()}
 
     def set_offsets(self, t: float):
-        # Exudyn's equation is row.q + offset = 0, so offset = -target; a held
-        # constraint keeps the offset written when it was activated.
+        # Exudyn's equation is row.q + offset = 0: offset = -target; a held one keeps its activation offset
         for name, (t0, y0) in self._active.items():
             target = self.model.constraints[name].target
             if target is hold and self._offsets_written.get(name) == y0:
@@ -395,19 +401,14 @@ class ExudynSystem:
         return self._multipliers(self.mbs.systemData.GetAECoordinates())
 
     def _multipliers(self, algebraic) -> dict[str, float]:
-        # Measured (tests/exu_synchro/solvers/test_integrators.py): with row.q + offset = 0
-        # Exudyn's multiplier is the reaction along +row.
+        # with row.q + offset = 0 the multiplier is the reaction along +row (tests/.../test_integrators.py)
         if not self._active:
             return {}
         return {name: float(algebraic[self._ae_index[name]]) for name in self._active}
 
     def generalized_forces(self) -> np.ndarray:
-        """``Q - K q - D q'`` as Exudyn computes it at the current state, for the model's coordinates.
-
-        ``Q`` holds the current phase's Python forces, the compiled guide contacts and the active compiled
-        forces (which act on their massless copies: the constraints hand them on to the coordinates, so they
-        are read there): comparing it with :meth:`PhaseModel.applied_force` checks the realisation.
-        """
+        """``Q - K q - D q'`` as Exudyn computes it now, for the model's coordinates (the phase's force function, the
+        guide contacts and the compiled forces, read from their copies): to compare with ``applied_force``."""
         self._solver.ComputeODE2RHS(self.mbs)
         residual = np.array(self._solver.GetSystemResidual())
         forces = residual[: self.model.size]
@@ -426,8 +427,7 @@ class ExudynSystem:
         return _Snapshot(data.GetSystemState(), data.GetODE2Coordinates_tt(), data.GetTime(), self._mode == "restart")
 
     def save_state(self, t: float, phase: str):
-        """Snapshot of the state reached at ``t`` and the model state it holds (one read of Exudyn's state serves
-        both: the per-step call of the observer)."""
+        """Snapshot of the state reached at ``t`` and its model state (one read of Exudyn's state: the observer's)."""
         data, n = self.mbs.systemData, self.model.size
         state = data.GetSystemState()
         return (
@@ -503,7 +503,7 @@ class ExudynSystem:
         """
         for index, motion in self._guides:
             accelerations[index] = motion(t)[2]
-        targets = self.constraint_targets(t) if self._rheonomic else {}
+        targets = self.constraint_targets(t) if self._moving else {}
         prescribed = np.array([target[2] for target in targets.values()], dtype=float)
         if not np.any(prescribed):
             return bool(self._guides)
@@ -522,8 +522,8 @@ class ExudynSystem:
         # state readable here is the start-of-step state (the previous step's result).
         if self._observer is not None and not self._observer(self._step_start):
             return False
-        if self._rheonomic:
-            self.set_offsets(t_end)
+        for constraint, target, t_activation, value_at_activation in self._moving:
+            self.mbs.SetObjectParameter(constraint, "offset", [-target(t_end, t_activation, value_at_activation)[0]])
         self._step_start = t_end
         return True
 

@@ -14,6 +14,7 @@ from exu_synchro import simulate
 from exu_synchro import simulation as simulation_module
 from exu_synchro.cases import parse_case
 from exu_synchro.models import build_model
+from exu_synchro.models.compiled_laws import SCALAR_OPS
 from exu_synchro.models.synchronizer_laws import SynchronizerLaws
 from exu_synchro.results.energy import energy_residual, largest_phase_residual, phase_residuals
 from exu_synchro.solvers import SimulationError, integrate
@@ -108,14 +109,16 @@ def test_a_singular_newton_matrix_is_a_failed_run_not_a_traceback(case_data):
 
 @pytest.mark.parametrize("integrator", ["exudyn", "radau"])
 def test_a_force_law_giving_nan_is_a_failed_run_not_a_traceback(case_data, integrator, monkeypatch):
-    """A law that returns NaN mid-run (poisoned here) stops the run with the phase and the time."""
-    laws = SynchronizerLaws.force
+    """A law that returns NaN mid-run (poisoned here) stops the run with the phase and the time.
 
-    def poisoned(self, phase, t, *arguments):
-        force = np.asarray(laws(self, phase, t, *arguments), dtype=float)
-        return force * np.nan if t > 0.02 else force
+    The film viscosity is poisoned in every medium its laws are built in (Python and compiled).
+    """
+    viscosity = SynchronizerLaws.dynamic_viscosity
 
-    monkeypatch.setattr(SynchronizerLaws, "force", poisoned)
+    def poisoned(self, t, ops=SCALAR_OPS):
+        return ops.where(t > 0.02, math.nan, viscosity(self, t, ops))
+
+    monkeypatch.setattr(SynchronizerLaws, "dynamic_viscosity", poisoned)
     with pytest.raises(SimulationError, match="not finite there") as failure:
         simulate(_case(case_data("generic_synchronizer")), integrator)
     assert failure.value.time == pytest.approx(0.02, abs=2e-3)

@@ -18,7 +18,11 @@ constraint target (the inverse synchronizer's phase 2 149.99001 -> 149.98978
 ms, RADAU5 149.98978; friction work 98.595 -> 98.530 J, RADAU5 98.530) and
 RADAU5 stepping through fully constrained phases (the two synchronizer cases'
 step counts only: 252 -> 276, 83 -> 259); every other value agreed to 1e-9.
-The self-energizing and Harpoon-Shift cases (Exudyn) were added. The cases
+The self-energizing and Harpoon-Shift cases (Exudyn) were added. The detailed 2->3
+shift was re-taken when its synchronizer got an analytic Jacobian (issue 11): Exudyn moved
+by round-off (1e-11 relative on the times, 3e-9 on node loads and wear), RADAU5 took
+another Newton path (6600 -> 6553 steps; synchronization 92.19737 -> 92.19494 ms, nearer
+Exudyn's 92.19223; peak pin force -2.7e-5 relative); every other case agreed to 1e-9. The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
 recordings agreed bitwise), another CPU may still round differently, and that
