@@ -69,7 +69,7 @@ class OilViscosity:
         oil = self.oil
         reference_k = oil.temperature_C + 273.15
         temperature_k = reference_k + oil.temperature_rise_C * ops.minimum(t / oil.temperature_rise_time, 1.0)
-        shift = friction._WALTHER_SHIFT_MM2S  # the law's own constant (ASTM D341)
+        shift = friction.WALTHER_SHIFT_MM2S  # the law's own constant (ASTM D341)
         reference_log = math.log10(oil.viscosity_mm2s + shift)
         ratio_power = ops.exp(oil.walther_slope * (math.log(reference_k) - ops.log(temperature_k)))
         nu = ops.exp(math.log(10.0) * reference_log * ratio_power) - shift

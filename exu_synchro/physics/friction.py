@@ -19,6 +19,7 @@ import numpy as np
 
 __all__ = [
     "kinematic_viscosity_walther",
+    "WALTHER_SHIFT_MM2S",
     "squeeze_film_force",
     "viscous_drag_torque",
     "regularized_coulomb",
@@ -31,7 +32,8 @@ __all__ = [
     "blocker_index_lever",
 ]
 
-_WALTHER_SHIFT_MM2S = 0.7  # ASTM D341 constant for viscosities above 2 mm^2/s
+#: the ASTM D341 (Walther) constant for viscosities above 2 mm^2/s
+WALTHER_SHIFT_MM2S = 0.7
 
 
 def kinematic_viscosity_walther(temperature_c, reference_viscosity_mm2s, reference_temperature_c, walther_slope):
@@ -43,10 +45,10 @@ def kinematic_viscosity_walther(temperature_c, reference_viscosity_mm2s, referen
     """
     temperature_k = np.asarray(temperature_c, dtype=float) + 273.15
     reference_k = reference_temperature_c + 273.15
-    intercept = np.log10(np.log10(reference_viscosity_mm2s + _WALTHER_SHIFT_MM2S)) + walther_slope * np.log10(
+    intercept = np.log10(np.log10(reference_viscosity_mm2s + WALTHER_SHIFT_MM2S)) + walther_slope * np.log10(
         reference_k
     )
-    return 10.0 ** (10.0 ** (intercept - walther_slope * np.log10(temperature_k))) - _WALTHER_SHIFT_MM2S
+    return 10.0 ** (10.0 ** (intercept - walther_slope * np.log10(temperature_k))) - WALTHER_SHIFT_MM2S
 
 
 def squeeze_film_force(
