@@ -19,7 +19,6 @@ FILE --integrator NAME``.
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import inspect
 import math
 import shlex
@@ -58,6 +57,7 @@ def exudyn_settings(case) -> SolverSettings:
     """The Exudyn solver settings :func:`simulate` uses for ``case`` (also the benchmarks' baseline)."""
     step = dict(step_size=case.simulation.step_size, spectral_radius=case.simulation.spectral_radius)
     if case.kind == "gearshift":
+        step["contact_step_size"] = case.simulation.contact_step_size
         # residuals are forces of ~1e3 N on stiffnesses of ~1e9 N/m: Exudyn's default absolute Newton
         # tolerance (1e-10) stalls at round-off and silently shrinks the step, so it is scaled to the problem
         return SolverSettings(**step, newton_relative_tolerance=1e-8, newton_absolute_tolerance=1e-6)
@@ -84,7 +84,7 @@ def refined_options(integrator: str, options: dict, halvings: int) -> dict:
         return options
     if integrator == "exudyn":
         settings = options["settings"]
-        return {**options, "settings": dataclasses.replace(settings, step_size=settings.step_size / 2**halvings)}
+        return {**options, "settings": settings.halved(halvings)}
     defaults = {
         name: parameter.default for name, parameter in inspect.signature(INTEGRATORS["radau"]).parameters.items()
     }

@@ -25,7 +25,7 @@ from ..physics.gearbox import Gearbox
 from .base import CaseModel
 from .gearshift import DetailedSynchronizer, DogTeeth, Fork, GearshiftCase, Pin, SimpleSynchronizer
 from .limits import CaseName, Description, GearNumber, LubricatedFriction, VehicleSpeedKmh, bounded
-from .sections import Simulation
+from .sections import CamSimulation, ContactStepMs, check_contact_step
 
 __all__ = ["GearChangeCase", "DrumSection"]
 
@@ -157,9 +157,20 @@ class NeutralDetent(CaseModel):
 
 
 class Disengagement(CaseModel):
-    """The step of the disengaging strokes' fast path (the engaging strokes use ``simulation.step_size_ms``)."""
+    """The steps of the disengaging strokes' fast path (the engaging strokes use ``simulation.step_size_ms``).
 
-    step_size_ms: bounded(1e-5, 1.0, "ms", "the unloaded pin crossing its groove backlash needs steps of ~10 us")
+    The unloaded pin strikes its flanks across its backlash: ``contact_step_size_ms`` (optional) steps every
+    change of flank contact state, ``step_size_ms`` the rest (:mod:`exu_synchro.solvers.contact_steps`;
+    without a contact step, ``step_size_ms`` steps everything). With a contact step, the engaging stroke
+    after a hand-over on the same sleeve (the pin still rattles) takes it too.
+    """
+
+    step_size_ms: bounded(1e-5, 1.0, "ms", "the fork mode of the unloaded pin (~60 Hz) needs steps below ~0.1 ms")
+    contact_step_size_ms: ContactStepMs | None = None
+
+    @model_validator(mode="after")
+    def _contact_step_below_step(self):
+        return check_contact_step(self)
 
 
 class GearChangeCase(CaseModel):
@@ -179,7 +190,7 @@ class GearChangeCase(CaseModel):
     fork: Fork
     synchronizer: SimpleSynchronizer | DetailedSynchronizer = Field(discriminator="fidelity")
     dog_teeth: DogTeeth
-    simulation: Simulation
+    simulation: CamSimulation
 
     @model_validator(mode="after")
     def _changes_run_on_the_drum(self):

@@ -33,7 +33,7 @@ from .limits import (
     TravelMm,
     bounded,
 )
-from .sections import Blocker, Clearances, Cone, ConeFriction, Detent, GearChange, Oil, RingBody, Simulation
+from .sections import Blocker, CamSimulation, Clearances, Cone, ConeFriction, Detent, GearChange, Oil, RingBody
 
 __all__ = ["GearshiftCase", "CamMotor"]
 
@@ -309,7 +309,7 @@ class GearshiftCase(CaseModel):
     fork: Fork
     synchronizer: SimpleSynchronizer | DetailedSynchronizer = Field(discriminator="fidelity")
     dog_teeth: DogTeeth
-    simulation: Simulation
+    simulation: CamSimulation
 
     @model_validator(mode="after")
     def _travel_fits_the_lift(self):

@@ -48,6 +48,9 @@ __all__ = [
     "Oil",
     "RingBody",
     "Simulation",
+    "CamSimulation",
+    "ContactStepMs",
+    "check_contact_step",
 ]
 
 #: a cone half angle [deg]
@@ -255,6 +258,36 @@ class Simulation(CaseModel):
                 f"{self.end_time_ms / MAX_STEPS:.3g} ms or a shorter end time"
             )
         return self
+
+
+#: the step at a change of flank contact state, below the run's step
+ContactStepMs = bounded(1e-5, 1.0, "ms", "a pin striking its groove flank is in contact for ~10 us")
+
+
+def check_contact_step(section, name: str = "contact_step_size_ms"):
+    """Refuse a contact step that is not below the section's ``step_size_ms`` (it would never be taken)."""
+    contact = getattr(section, name)
+    if contact is not None and contact >= section.step_size_ms:
+        raise ValueError(
+            f"{name}: must be smaller than step_size_ms ({section.step_size_ms:g} ms), which steps "
+            "the stretches in which no flank contact opens or closes"
+        )
+    return section
+
+
+class CamSimulation(Simulation):
+    """:class:`Simulation` of a model with a pin in a cam groove, which may step its flank strikes finer.
+
+    ``contact_step_size_ms`` (optional) is the step at every change of flank contact state (a pin node
+    meeting or leaving a flank); ``step_size_ms`` then steps the rest
+    (:mod:`exu_synchro.solvers.contact_steps`). Without it ``step_size_ms`` steps everything.
+    """
+
+    contact_step_size_ms: ContactStepMs | None = None
+
+    @model_validator(mode="after")
+    def _contact_step_below_step(self):
+        return check_contact_step(self)
 
 
 class GearChange(CaseModel):

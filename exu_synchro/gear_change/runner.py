@@ -82,10 +82,14 @@ def handed_over_state(model, history, translation: float, sign: float):
     return sign * q, sign * v
 
 
-def _integrate(model, stroke_case, integrator: str, options: dict, step_size: float | None, halvings: int, label: str):
+def _integrate(model, stroke_case, integrator: str, options: dict, steps: tuple | None, halvings: int, label: str):
+    """Integrate one stroke; ``steps`` is ``(step, contact step or None)`` [s] for Exudyn, ``None``: the case's."""
     options = integrator_options(stroke_case, integrator, **options)
-    if integrator == "exudyn" and step_size is not None:
-        options["settings"] = dataclasses.replace(options["settings"], step_size=step_size)
+    if integrator == "exudyn" and steps is not None:
+        step_size, contact_step_size = steps
+        options["settings"] = dataclasses.replace(
+            options["settings"], step_size=step_size, contact_step_size=contact_step_size
+        )
     try:
         return integrate(model, integrator, **refined_options(integrator, options, halvings))
     except SimulationError as error:
@@ -104,7 +108,8 @@ def _disengage(case, index: int, integrator: str, options: dict, halvings: int):
         # accepted step is kept, or the peak pin force misses the strikes (measured: 223 N against 272.5 N)
         options = {"record_steps": True, **options}
     label = f"{old}->{new} out of gear {old}:"
-    out_history = _integrate(out_model, out_case, integrator, options, case.disengagement.step_size, halvings, label)
+    steps = (case.disengagement.step_size, case.disengagement.contact_step_size)
+    out_history = _integrate(out_model, out_case, integrator, options, steps, halvings, label)
     names = [groove.name for groove in case.drum.grooves]
     out = Stroke(out_stroke, names[out_stroke.groove], out_case, out_model, out_history, start=stage.lead)
     return (out_stroke, in_stroke), stage, out
@@ -117,12 +122,17 @@ def _engage(case, index: int, integrator: str, options: dict, halvings: int, dis
     in_case = case.stroke_case(index, in_stroke)
     in_model = build_gearshift_model(in_case)
     in_model.outputs = tuple(in_model.outputs) + flank_outputs(gearshift_parts(in_case))
+    steps = None
     if in_stroke.groove == out_stroke.groove:
         sign = in_stroke.direction / out_stroke.direction
         handed = handed_over_state(out.model, out.history, stage.neutral, sign)
         in_model.initial_positions[: out.model.size] = handed[0]
         in_model.initial_velocities[: out.model.size] = handed[1]
-    in_history = _integrate(in_model, in_case, integrator, options, None, halvings, f"{old}->{new} into gear {new}:")
+        if case.disengagement.contact_step_size is not None:
+            # the pin still rattles: its strikes at the disengaging stroke's contact step
+            steps = (in_case.simulation.step_size, case.disengagement.contact_step_size)
+    label = f"{old}->{new} into gear {new}:"
+    in_history = _integrate(in_model, in_case, integrator, options, steps, halvings, label)
     engagement = RESULTS["gearshift"](in_case, in_model, in_history)
     names = [groove.name for groove in case.drum.grooves]
     into = Stroke(in_stroke, names[in_stroke.groove], in_case, in_model, in_history, start=stage.lead + stage.end_time)

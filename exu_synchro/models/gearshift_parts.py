@@ -15,18 +15,19 @@ with backlash, Kelvin-Voigt damping). The linear law is declared as
 :class:`~exu_synchro.models.phases.GuideContacts` (the Exudyn adapter runs it
 and the groove motion in C++; its damper is not cut off when a node leaves a
 flank fast, Exudyn's limit-stop law, so the pin law is built with
-``tension_cutoff=False`` for the post-processing). Three cases stay a Python
-force: the Hertz line law; the motor-driven cam (the groove follows a
-coordinate, not time, and the flanks react on the cam); and a groove law that
-starts with a velocity step (constant speed): it strikes the pin, which then
-rattles in the backlash with contacts opening and closing within single
-steps, where the limit stops, which decide a contact from the previous
-iterate and re-solve a step on the change of its spring force only, keep a
-separating node's damper force for a step (measured on the shipped
-constant-speed shifts: energy balance errors up to 1.6e-2 and peak pin forces
-up to three times RADAU5's). The pin root is tied to the sleeve by the lumped
-axial spring-damper of the beam/fork and held in rotation by its torsional
-spring.
+``tension_cutoff=False`` for the post-processing), for every groove law,
+the constant-speed one with its velocity steps at the rise ends included: the
+step strikes the pin, which then rattles in the backlash, and the limit stops,
+with their Jacobian refreshed at a contact change
+(:data:`~exu_synchro.solvers.exudyn_adapter._GUIDE_CONTACT_JACOBIAN_REFRESH`)
+and the strikes at the case's contact step
+(:mod:`exu_synchro.solvers.contact_steps`), meet RADAU5 on the shipped
+constant-speed shifts within 5e-5 on times and peak pin force, the same
+strikes, energy balances below 1e-5 (docs/gearshift.md). Two cases stay a
+Python force: the Hertz line law; and the motor-driven cam (the groove
+follows a coordinate, not time, and the flanks react on the cam). The pin
+root is tied to the sleeve by the lumped axial spring-damper of the beam/fork
+and held in rotation by its torsional spring.
 
 Dog-teeth contact is written in the developed view at the impact radius with
 the sleeve tooth as a point and the gear teeth widened by it (both roofs have
@@ -93,9 +94,9 @@ class GearshiftParts:
         self.law = motion_laws.by_name(
             case.cam.motion_law, case.cam.lift, case.cam.rise_angle, case.cam.law_coefficients
         )
-        #: the flanks run as compiled guide contacts (linear law, a cam turning at constant speed, a groove
-        #: without a velocity step at the start); else they are a Python force
-        self.compiled_flanks = law == "linear" and case.cam.drive == "constant_speed" and self.law.continuity >= 1
+        #: the flanks run as compiled guide contacts (linear law, a cam turning at constant speed); else they
+        #: are a Python force
+        self.compiled_flanks = law == "linear" and case.cam.drive == "constant_speed"
         self.pin = PinModel(
             section,
             engaged,

@@ -164,7 +164,7 @@ class ExudynSystem:
                 )
             )
         #: (ODE2 index of the guide coordinate, guide motion) per realised GuideContacts
-        self._guides = []  # (node, motion) until Assemble assigns the indices
+        self.guides = []  # (node, motion) until Assemble assigns the indices
         # the compiled expressions must live as long as the items that evaluate them
         self._symbolic_functions = []
         self._guide_functions = []
@@ -183,7 +183,7 @@ class ExudynSystem:
         }
         mbs.Assemble()
         self._ae_index = {name: mbs.systemData.GetObjectLTGAE(obj)[0] for name, obj in self._constraint_objects.items()}
-        self._guides = [(mbs.systemData.GetNodeLTGODE2(guide)[0], motion) for guide, motion in self._guides]
+        self.guides = [(mbs.systemData.GetNodeLTGODE2(guide)[0], motion) for guide, motion in self.guides]
         self._compiled = [
             (connector, compiled, mbs.systemData.GetNodeLTGODE2(copy)[: len(compiled.coordinates)])
             for connector, compiled, copy in self._compiled
@@ -256,7 +256,7 @@ class ExudynSystem:
                     limitStopsDamping=float(damping),
                 )
             )
-        self._guides.append((guide, contacts.motion))
+        self.guides.append((guide, contacts.motion))
 
     def _add_compiled_force(self, compiled, ground, ground_coordinate):
         """Massless copy of the force's coordinates and the connector that applies the compiled law to it."""
@@ -455,10 +455,7 @@ class ExudynSystem:
         self.restart()
 
     def restart(self):
-        """Forget the acceleration history: the next step starts from consistent accelerations.
-
-        Needed after every switch: forces and constraints change there, the recursion would carry old ones.
-        """
+        """Forget the acceleration history (after a switch: forces and constraints change, the recursion would not)."""
         self._mode = "restart"
         self.mbs.solverSignalJacobianUpdate = True
 
@@ -501,12 +498,12 @@ class ExudynSystem:
         is moved along ``M^-1 G^T`` onto ``G a = y''`` (:func:`project_velocities`), so that ``M a = Q + G^T
         lambda`` holds with the entry multipliers, and the copies of compiled forces follow their coordinates.
         """
-        for index, motion in self._guides:
+        for index, motion in self.guides:
             accelerations[index] = motion(t)[2]
         targets = self.constraint_targets(t) if self._moving else {}
         prescribed = np.array([target[2] for target in targets.values()], dtype=float)
         if not np.any(prescribed):
-            return bool(self._guides)
+            return bool(self.guides)
         n, rows = self.model.size, self.model.constraint_matrix(tuple(targets))
         accelerations[:n] = project_velocities(self.model.mass_matrix, rows, prescribed, accelerations[:n])
         self._move_copies(accelerations)
@@ -567,15 +564,16 @@ class ExudynSystem:
             cause = f"Exudyn stopped: {detail} (a stiffness, mass or step at the edge of its range?)"
             raise SimulationError(self.phase or "(start)", t, cause) from error
 
-    def run(self, t: float, end_time: float, observer) -> bool:
-        """Step at the standard size from ``t`` towards ``end_time`` inside Exudyn's own loop.
+    def run(self, t: float, end_time: float, observer, step_size: float | None = None) -> bool:
+        """Step at ``step_size`` (default: the settings' one) from ``t`` towards ``end_time`` inside Exudyn's loop.
 
         ``observer(t_state)`` is called once per step with the time of the state now readable (the first call
         sees the start state); returning ``False`` stops the loop. Exudyn computes one more step after the
         stop, so the system is then one step beyond the observed state. Returns ``False`` if Newton failed.
         """
-        steps = max(1, int(math.ceil((end_time - t) / self.settings.step_size - 1e-9)))
-        self._initialize_at(t, t + steps * self.settings.step_size, steps)
+        step_size = step_size or self.settings.step_size
+        steps = max(1, int(math.ceil((end_time - t) / step_size - 1e-9)))
+        self._initialize_at(t, t + steps * step_size, steps)
         self._observer = observer
         # a PreStep returning False raises Exudyn's stop flag, which would end every later run at once
         self.mbs.SetRenderEngineStopFlag(False)

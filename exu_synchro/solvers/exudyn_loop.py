@@ -16,6 +16,7 @@ import time
 import numpy as np
 
 from ..models.phases import PhaseModel, StepState
+from .contact_steps import ContactDrivenSteps
 from .exudyn_adapter import ExudynSystem
 from .history import IntegratorStats, RawHistory, Recorder, SimulationError
 from .progress import Progress, throttled
@@ -55,6 +56,7 @@ def integrate_exudyn(
     start = time.perf_counter()
     system = ExudynSystem(model, settings)
     recorder = Recorder(model, "exudyn")
+    stepper = ContactDrivenSteps(model, settings, [index for index, _ in system.guides])
     t = 0.0
     steps = 0
 
@@ -100,22 +102,29 @@ def integrate_exudyn(
             "state": state,
             "crossing": None,
             "steps": 0,
+            "resize": False,
         }
 
         def observe(t_state, phase=phase, events=events, watch=watch):
             if t_state == watch["t"]:
                 return True  # the first call sees the start state
-            accepted = _accept_step(system, watch, t_state, phase, events, recorder)
+            accepted = _accept_step(system, watch, t_state, phase, events, recorder, stepper)
             if accepted and tick is not None:
                 tick(t_state)
             return accepted
 
+        stepper.begin(t)
         if settings.ramp_up_halvings and any(ev.action is not None for ev in events):
-            _ramp_up(system, watch, settings.step_size, settings.ramp_up_halvings, phase, events, recorder)
+            _ramp_up(system, watch, stepper.current, settings.ramp_up_halvings, phase, events, recorder)
         while watch["crossing"] is None:
-            converged = system.run(watch["t"], model.end_time, observe)
+            converged = system.run(watch["t"], model.end_time, observe, stepper.current)
             if watch["crossing"] is not None:
                 break
+            if watch["resize"]:
+                # the loop stopped to change the step: Exudyn took one more step, go back to the last accepted state
+                watch["resize"] = False
+                system.restore(watch["snapshot"])
+                continue
             if converged:
                 raise SimulationError(
                     phase,
@@ -124,7 +133,7 @@ def integrate_exudyn(
                     f"{model.end_time * 1e3:.0f} ms (force too small to synchronize, "
                     f"or a blocked mechanism?)",
                 )
-            _shorter_step(system, watch, settings.step_size, phase, events, recorder)
+            _shorter_step(system, watch, stepper.current, phase, events, recorder)
         steps += watch["steps"]
         t = watch["t"]
         values, crossing_state = watch["crossing"]
@@ -155,6 +164,9 @@ def integrate_exudyn(
         IntegratorStats(
             step_size=settings.step_size,
             force_calls=system.force_calls,
+            contact_step_size=stepper.fine if stepper.enabled else None,
+            steady_steps=stepper.steady_steps,
+            redone_steps=stepper.redone_steps,
             largest_event_bracket=max(system.bracket_widths, default=0.0),
         ),
     )
@@ -175,11 +187,14 @@ def _trial_step(system, watch, h, phase, events, recorder) -> bool:
     return True
 
 
-def _accept_step(system, watch, t_state, phase, events, recorder) -> bool:
+def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None) -> bool:
     """Look at the state a step reached at ``t_state``: record it, or note the event crossing.
 
-    Returns ``True`` if the step was accepted (no event crossed), after which it
-    is the new start (``watch``'s previous values, snapshot, time and state).
+    Returns ``True`` if the step was accepted (no event crossed and, with a
+    ``stepper``, the step kept; :class:`ContactDrivenSteps`), after which it is
+    the new start (``watch``'s previous values, snapshot, time and state). A
+    ``False`` with ``watch["resize"]`` set asks for the stretch to go on at
+    ``stepper.current`` from the last accepted state.
     """
     watch["steps"] += 1
     snapshot, state = system.save_state(t_state, phase)
@@ -188,9 +203,12 @@ def _accept_step(system, watch, t_state, phase, events, recorder) -> bool:
     if crossed(values, watch["previous"]):
         watch["crossing"] = (values, state)
         return False
-    recorder.add(state)
-    watch.update(previous=values, snapshot=snapshot, t=t_state, state=state)
-    return True
+    keep, switch = (True, False) if stepper is None else stepper.judge(t_state, *snapshot.state[:2])
+    if keep:
+        recorder.add(state)
+        watch.update(previous=values, snapshot=snapshot, t=t_state, state=state)
+    watch["resize"] = switch
+    return keep and not switch
 
 
 def _ramp_up(system, watch, step_size, halvings, phase, events, recorder):

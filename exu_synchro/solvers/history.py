@@ -104,6 +104,10 @@ class IntegratorStats:
     step_size: float | None = None
     force_calls: int | None = None
     largest_event_bracket: float | None = None
+    #: Exudyn with a contact step: the steps taken at ``step_size``, and those redone at the contact step
+    contact_step_size: float | None = None
+    steady_steps: int | None = None
+    redone_steps: int | None = None
     rtol: float | None = None
     atol: float | None = None
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 __all__ = ["SolverSettings"]
 
@@ -34,6 +34,12 @@ class SolverSettings:
         On entering a phase that watches impacts the step grows from
         ``step_size / 2**n`` to ``step_size`` (n + 1 extra steps), so that a
         strike right after the entry is resolved; 0 starts at the full step.
+    contact_step_size : float or None
+        Models with guide contacts: the step [s] at every change of contact
+        state (a contact opening or closing), smaller than ``step_size``, which
+        steps the stretches in which none changes
+        (:mod:`exu_synchro.solvers.contact_steps`); ``None``: ``step_size``
+        throughout.
     """
 
     step_size: float = 1e-4
@@ -43,3 +49,10 @@ class SolverSettings:
     modified_newton: bool = True
     contact_switch_tolerance: float = 1.0
     ramp_up_halvings: int = 6
+    contact_step_size: float | None = None
+
+    def halved(self, times: int) -> SolverSettings:
+        """These settings with every step size halved ``times`` times."""
+        factor = 2.0**-times
+        contact = None if self.contact_step_size is None else self.contact_step_size * factor
+        return replace(self, step_size=self.step_size * factor, contact_step_size=contact)

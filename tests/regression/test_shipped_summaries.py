@@ -22,7 +22,13 @@ The self-energizing and Harpoon-Shift cases (Exudyn) were added. The detailed 2-
 shift was re-taken when its synchronizer got an analytic Jacobian (issue 11): Exudyn moved
 by round-off (1e-11 relative on the times, 3e-9 on node loads and wear), RADAU5 took
 another Newton path (6600 -> 6553 steps; synchronization 92.19737 -> 92.19494 ms, nearer
-Exudyn's 92.19223; peak pin force -2.7e-5 relative); every other case agreed to 1e-9. The cases
+Exudyn's 92.19223; peak pin force -2.7e-5 relative); every other case agreed to 1e-9. The four
+constant-speed shifts were re-taken when their flanks went onto Exudyn's compiled limit stops with a
+contact-driven step (issue 11): Exudyn moved onto RADAU5 (phase I ends at 41.194 instead of 41.134
+ms, RADAU5 41.195; shift and synchronization times within 2e-5, peak pin force 1.3e-5, energy
+balances 4e-5 -> 2e-6 to 7e-6; 3084-3664 steps instead of 3523-4659), RADAU5 moved by 1e-7 (its
+flank law is now the guide contacts' one, whose damper is not cut off at zero; 15 % more steps);
+every other case agreed to 1e-9. The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
 recordings agreed bitwise), another CPU may still round differently, and that

@@ -31,7 +31,10 @@ def run_out_stroke(case):
     stage = disengagement_stage(case, old, out, into)
     model = build_disengagement_model(stroke_case, stage)
     options = integrator_options(stroke_case, "exudyn")
-    options["settings"] = dataclasses.replace(options["settings"], step_size=case.disengagement.step_size)
+    steps = case.disengagement
+    options["settings"] = dataclasses.replace(
+        options["settings"], step_size=steps.step_size, contact_step_size=steps.contact_step_size
+    )
     history = integrate(model, "exudyn", **options)
     return stage, model, history, evaluate_outputs(model, history)
 
@@ -65,14 +68,19 @@ def test_the_sleeve_is_released_at_the_closed_form_pull_out_force_and_held_befor
     assert np.ptp(history.positions[held, xs]) < 1e-15  # in gear: the constraint holds to round-off
     pull = [closed_form_pull(case, dog_torque(case, stage, t)) for t in history.time[held]]
     assert np.all(series["fork_force"][held] <= np.array(pull) + 1e-6)
-    # while sliding out, Newton's law on the sleeve: fork force - flank force = m a (2 % of the largest flank force:
-    # the acceleration is a central difference of the sampled speeds; measured 1.3 %)
+    # while sliding out, Newton's law on the sleeve: fork force - flank force = m a, the acceleration a central
+    # difference of the sampled speeds; over 0.1 ms windows (the unresolved pin contact modes ring at the
+    # steady step's Nyquist frequency: up to 3.4 % of the largest flank force sample by sample, 1.3 % at 0.01 ms
+    # throughout) within 1 % of the largest flank force (measured 0.4 %)
     sliding = np.flatnonzero(np.asarray(history.phase_names()) == "pulling_out")[1:-1]  # no duplicated event time
-    acceleration = np.gradient(history.velocities[sliding, xs], history.time[sliding])
-    flank = np.array([closed_form_pull(case, dog_torque(case, stage, t)) for t in history.time[sliding]])
+    times = history.time[sliding]
+    acceleration = np.gradient(history.velocities[sliding, xs], times)
+    flank = np.array([closed_form_pull(case, dog_torque(case, stage, t)) for t in times])
     residual = series["fork_force"][sliding] - flank - case.fork.mass_kg * acceleration
-    assert np.max(np.abs(residual)) < 2e-2 * np.max(flank)
-    # 1e-3: the acceptance bound of a whole change (measured 5e-5 at the case's 0.01 ms step)
+    window = 10  # samples of 0.01 ms
+    uniform = np.interp(np.arange(times[0], times[-1], 1e-5), times, residual)
+    assert np.max(np.abs(np.convolve(uniform, np.ones(window) / window, mode="valid"))) < 1e-2 * np.max(flank)
+    # 1e-3: the acceptance bound of a whole change (measured 5e-5 with the case's steps)
     assert energy_balance_error(model, history) < 1e-3
     assert history.positions[-1, xs] == pytest.approx(case.drum.grooves[0].lift_mm * 1e-3, abs=1.5e-3)  # in the detent
 
@@ -100,7 +108,7 @@ def test_without_torque_and_back_taper_the_sleeve_leaves_with_the_groove():
     case = load_case(CASE).updated({"clutch.opening_time_ms": 0.0, "back_taper.angle_deg": 0.0})
     errors = []
     for step_ms in (0.01, 0.005):
-        stage, model, history, series = run_out_stroke(case.updated({"disengagement.step_size_ms": step_ms}))
+        stage, model, history, series = run_out_stroke(case.updated({"disengagement.contact_step_size_ms": step_ms}))
         assert history.phases[1].name == "pulling_out" and history.phases[1].start == 0.0  # released at once
         errors.append(energy_balance_error(model, history))
     assert errors[1] < 1e-3 and errors[1] < errors[0] / 10.0

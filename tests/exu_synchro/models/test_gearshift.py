@@ -10,6 +10,7 @@ import pytest
 from exu_synchro import simulate
 from exu_synchro.cases import parse_case, read_case_data
 from exu_synchro.cli import main
+from exu_synchro.simulation import exudyn_settings
 from exu_synchro.solvers import SolverSettings
 
 CASES = Path(__file__).resolve().parents[3] / "cases"
@@ -119,6 +120,22 @@ def test_step_halving(exudyn_results):
     for key in ("shift_time", "synchronization_time"):
         assert coarse.metrics[key] == pytest.approx(fine.metrics[key], rel=1e-3)
     assert len(coarse.metrics["impacts"]) == len(fine.metrics["impacts"])
+
+
+def test_step_halving_with_the_contact_step(exudyn_results):
+    """Constant speed on compiled flanks, 0.05/0.01 ms -> 0.025/0.005 ms (both steps halved): shift and
+    synchronization times within 0.1 %, peak pin force within 2 %, the same strikes (measured: 2.1e-5, 2.5e-5,
+    4.1e-5)."""
+    name = "robotized_2to3_constant_speed"
+    coarse = exudyn_results[name]
+    case = parse_case(data(name))
+    fine = simulate(case, settings=exudyn_settings(case).halved(1))
+    for key in ("shift_time", "synchronization_time"):
+        assert coarse.metrics[key] == pytest.approx(fine.metrics[key], rel=1e-3)
+    assert coarse.metrics["peak_pin_force"] == pytest.approx(fine.metrics["peak_pin_force"], rel=2e-2)
+    assert len(coarse.metrics["impacts"]) == len(fine.metrics["impacts"])
+    assert coarse.history.stats.contact_step_size == pytest.approx(1e-5)
+    assert fine.history.stats.steady_steps > 0
 
 
 def test_synchronization_that_cannot_finish_in_the_rise_exits_1(tmp_path, capsys):

@@ -148,15 +148,24 @@ def test_both_integrators_integrate_the_same_guide_contacts():
     assert exudyn.positions[-1, 0] == pytest.approx(radau.positions[-1, 0], abs=1e-6 * SWING)
 
 
-@pytest.mark.parametrize("law, compiled", [("cycloidal", True), ("constant_speed", False)])
-def test_which_laws_run_compiled(case_data, law, compiled):
-    """On a smooth groove the flanks are guide contacts and the cone a compiled force: no phase calls Python.
-
-    The constant-speed law keeps the Python flank law (and cone) in every phase.
+@pytest.mark.parametrize(
+    "case_name, changes, compiled",
+    [
+        ("robotized_2to3_cycloidal", {}, True),
+        ("robotized_2to3_cycloidal", {("cam", "motion_law"): "constant_speed"}, True),
+        ("robotized_2to3_cycloidal", {("pin", "foundation"): "hertz_line"}, False),
+        ("robotized_2to3_cycloidal_motor", {}, False),
+    ],
+)
+def test_which_laws_run_compiled(case_data, case_name, changes, compiled):
+    """With the linear flank law on a cam turning at constant speed, whatever its groove law (the constant-speed
+    one with its velocity steps too), the flanks are guide contacts and the cone a compiled force: no phase calls
+    Python. The Hertz line law and the motor-driven cam keep the Python flank law (and cone) in every phase.
     """
 
-    data = case_data("robotized_2to3_cycloidal")
-    data["cam"]["motion_law"] = law
+    data = case_data(case_name)
+    for (section, key), value in changes.items():
+        data[section][key] = value
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         model = build_gearshift_model(parse_case(data))
