@@ -129,10 +129,11 @@ def test_radau5_and_the_fast_path_agree_on_a_whole_change(path, strike_step_ms):
 
     The unloaded pin strikes its flanks for ~11 us (docs/barrel_cam.md, section 4); RADAU5 keeps every accepted
     step of the disengaging stroke (its 0.1 ms output grid missed the strikes: 223 N instead of 272.5 N at constant
-    speed). A fixed step samples a strike's pulse: at the cases' 10 us the disengaging peak is off by up to 17 %
-    (measured, cycloidal: 128.8 N against 155.8 N), so the fast path runs it here at the step where the peak has
-    converged (measured: cycloidal 156.5 N at 2.5 us, RADAU5 155.8 N; constant speed 270.5 N at 1.25 us, RADAU5
-    272.5 N at rtol 1e-5 and 272.6 N at 1e-6). The engaging stroke runs at the case's step.
+    speed). A step samples a strike's pulse: at the cases' 10 us contact step the disengaging peak is off by up to
+    20 % (measured, cycloidal: 165.5 N against 155.8 N), so the fast path steps the strikes here at a contact step
+    where the peak has converged, 0.05 ms elsewhere (measured: cycloidal 155.6 N at 2.5 us, RADAU5 155.8 N;
+    constant speed 268.6 N at 1.25 us, RADAU5 272.6 N, which is 272.5 N at rtol 1e-5 and 272.6 N at 1e-6). The
+    engaging stroke runs at the case's steps.
     """
     case = load_case(path).updated({"disengagement.contact_step_size_ms": strike_step_ms})
     fast, reference = (run_gear_change(case, integrator).changes[0].metrics for integrator in ("exudyn", "radau"))
