@@ -199,16 +199,19 @@ def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None) 
     watch["steps"] += 1
     snapshot, state = system.save_state(t_state, phase)
     check_finite(state)
+    # a steady step in which a contact changed is redone first: an event in it is then located at the fine step
+    keep, switch = (True, False) if stepper is None else stepper.judge(t_state, *snapshot.state[:2])
+    if not keep:
+        watch["resize"] = True
+        return False
     values = event_values(events, state)
     if crossed(values, watch["previous"]):
         watch["crossing"] = (values, state)
         return False
-    keep, switch = (True, False) if stepper is None else stepper.judge(t_state, *snapshot.state[:2])
-    if keep:
-        recorder.add(state)
-        watch.update(previous=values, snapshot=snapshot, t=t_state, state=state)
+    recorder.add(state)
+    watch.update(previous=values, snapshot=snapshot, t=t_state, state=state)
     watch["resize"] = switch
-    return keep and not switch
+    return not switch
 
 
 def _ramp_up(system, watch, step_size, halvings, phase, events, recorder):
