@@ -245,6 +245,18 @@ CORPUS = {
         "simulation.step_size_ms",
         "must be within [1e-05, 10] ms",
     ),
+    "contact_step_not_below_the_step": (
+        SIMPLE,
+        replace("step_size_ms = 0.05", "step_size_ms = 0.05\ncontact_step_size_ms = 0.05"),
+        "simulation.contact_step_size_ms",
+        "must be smaller than step_size_ms (0.05 ms)",
+    ),
+    "contact_step_of_a_model_without_flank_contacts": (
+        SYNCHRONIZER,
+        replace("step_size_ms = 0.1 ", "contact_step_size_ms = 0.01\nstep_size_ms = 0.1 "),
+        "simulation.contact_step_size_ms",
+        "unknown key",
+    ),
     "huge_end_time": (
         SIMPLE,
         replace("end_time_ms = 400.0", "end_time_ms = 4.0e8"),
