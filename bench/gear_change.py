@@ -43,6 +43,7 @@ def main():
     def whole(case, key):
         runs[key] = run_gear_change(case)
 
+    # the engagement strokes' cases come from one untimed run, which also warms imports and caches up
     strokes = [change.into.case for change in run_gear_change(shipped).changes]
     timings = best_of(
         arguments.repeat,

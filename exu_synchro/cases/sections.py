@@ -264,12 +264,12 @@ class Simulation(CaseModel):
 ContactStepMs = bounded(1e-5, 1.0, "ms", "a pin striking its groove flank is in contact for ~10 us")
 
 
-def check_contact_step(section, name: str = "contact_step_size_ms"):
-    """Refuse a contact step that is not below the section's ``step_size_ms`` (it would never be taken)."""
-    contact = getattr(section, name)
+def check_contact_step(section):
+    """Refuse a ``contact_step_size_ms`` that is not below the section's ``step_size_ms`` (it would never be taken)."""
+    contact = section.contact_step_size_ms
     if contact is not None and contact >= section.step_size_ms:
         raise ValueError(
-            f"{name}: must be smaller than step_size_ms ({section.step_size_ms:g} ms), which steps "
+            f"contact_step_size_ms: must be smaller than step_size_ms ({section.step_size_ms:g} ms), which steps "
             "the stretches in which no flank contact opens or closes"
         )
     return section

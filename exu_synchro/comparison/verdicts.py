@@ -104,7 +104,7 @@ GEAR_CHANGE_METRICS = (
     MetricSpec("pull_out_force", "pull-out force at the release", "N", 1.0, "lower"),
     MetricSpec("peak_pull_force", "peak fork pull (disengaging stroke)", "N", 1.0, "lower"),
     # the disengaging stroke's peak is an 11 us flank strike of the unloaded pin in its backlash: at the shipped
-    # 0.01 ms step a sample of the pulse, up to 20 % off the converged value (docs/barrel_cam.md section 4)
+    # 0.01 ms contact step a sample of the pulse, up to 20 % off the converged value (docs/barrel_cam.md section 4)
     MetricSpec("peak_pin_force_out", "peak pin force, disengaging stroke", "N", 1.0, "lower", 0.2),
     MetricSpec("peak_pin_force_in", "peak pin force, engaging stroke", "N", 1.0, "lower"),
     MetricSpec("peak_flank_force", "peak groove flank force", "N", 1.0, "lower"),

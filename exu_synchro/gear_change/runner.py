@@ -43,7 +43,7 @@ from ..simulation import MAX_STEP_HALVINGS, integrator_options, refined_options
 from ..solvers import SimulationError, integrate
 from .result import ChangeRun, GearChangeResult, Stroke
 
-__all__ = ["run_gear_change", "disengagement_stage", "handed_over_state"]
+__all__ = ["run_gear_change", "disengagement_stage", "handed_over_state", "stroke_options", "disengagement_steps"]
 
 
 def disengagement_stage(case, old_gear: int, out_stroke, in_stroke) -> DisengagementStage:
@@ -82,14 +82,26 @@ def handed_over_state(model, history, translation: float, sign: float):
     return sign * q, sign * v
 
 
-def _integrate(model, stroke_case, integrator: str, options: dict, steps: tuple | None, halvings: int, label: str):
-    """Integrate one stroke; ``steps`` is ``(step, contact step or None)`` [s] for Exudyn, ``None``: the case's."""
+def disengagement_steps(case) -> tuple:
+    """``(step, contact step or None)`` [s] of the disengaging strokes of a gear-change case."""
+    return case.disengagement.step_size, case.disengagement.contact_step_size
+
+
+def stroke_options(stroke_case, integrator: str, options: dict, steps: tuple | None) -> dict:
+    """The integrator options of one stroke: its case's, with ``steps`` (``(step, contact step or None)`` [s])
+    for Exudyn; ``None``: the case's own steps."""
     options = integrator_options(stroke_case, integrator, **options)
     if integrator == "exudyn" and steps is not None:
         step_size, contact_step_size = steps
         options["settings"] = dataclasses.replace(
             options["settings"], step_size=step_size, contact_step_size=contact_step_size
         )
+    return options
+
+
+def _integrate(model, stroke_case, integrator: str, options: dict, steps: tuple | None, halvings: int, label: str):
+    """Integrate one stroke (:func:`stroke_options`); a failure names the stroke (``label``)."""
+    options = stroke_options(stroke_case, integrator, options, steps)
     try:
         return integrate(model, integrator, **refined_options(integrator, options, halvings))
     except SimulationError as error:
@@ -108,8 +120,7 @@ def _disengage(case, index: int, integrator: str, options: dict, halvings: int):
         # accepted step is kept, or the peak pin force misses the strikes (measured: 223 N against 272.5 N)
         options = {"record_steps": True, **options}
     label = f"{old}->{new} out of gear {old}:"
-    steps = (case.disengagement.step_size, case.disengagement.contact_step_size)
-    out_history = _integrate(out_model, out_case, integrator, options, steps, halvings, label)
+    out_history = _integrate(out_model, out_case, integrator, options, disengagement_steps(case), halvings, label)
     names = [groove.name for groove in case.drum.grooves]
     out = Stroke(out_stroke, names[out_stroke.groove], out_case, out_model, out_history, start=stage.lead)
     return (out_stroke, in_stroke), stage, out

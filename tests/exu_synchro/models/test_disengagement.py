@@ -1,22 +1,20 @@
 """Pulling the old sleeve out against the back-taper: release at the closed-form force, held above it.
 
 The disengaging stroke of the shipped 2->3 change (sleeve 1-2 out of second gear) is run alone on the
-fast path (Exudyn, the case's 0.01 ms disengagement step).
+fast path (Exudyn, the case's disengagement steps: 0.05 ms, every flank strike at the 0.01 ms contact step).
 """
 
-import dataclasses
 import math
 
 import numpy as np
 import pytest
 
 from exu_synchro.cases import load_case
-from exu_synchro.gear_change.runner import disengagement_stage
+from exu_synchro.gear_change.runner import disengagement_stage, disengagement_steps, stroke_options
 from exu_synchro.models.disengagement import build_disengagement_model
 from exu_synchro.physics.gearbox import Gearbox
 from exu_synchro.results.energy import energy_balance_error
 from exu_synchro.results.result import evaluate_outputs
-from exu_synchro.simulation import integrator_options
 from exu_synchro.solvers import SimulationError, integrate
 from exu_synchro.solvers.history import failures_carry_history
 
@@ -30,11 +28,7 @@ def run_out_stroke(case):
     stroke_case = case.stroke_case(0, out)
     stage = disengagement_stage(case, old, out, into)
     model = build_disengagement_model(stroke_case, stage)
-    options = integrator_options(stroke_case, "exudyn")
-    steps = case.disengagement
-    options["settings"] = dataclasses.replace(
-        options["settings"], step_size=steps.step_size, contact_step_size=steps.contact_step_size
-    )
+    options = stroke_options(stroke_case, "exudyn", {}, disengagement_steps(case))
     history = integrate(model, "exudyn", **options)
     return stage, model, history, evaluate_outputs(model, history)
 
