@@ -13,10 +13,11 @@ and fast path are timed in turn so that both see the same machine load. Targets 
 under 1 s and within 2x of
 the bare model; RADAU5 path under 10 s.
 
-    OPENBLAS_NUM_THREADS=1 python bench/shift.py [--repeat N] [--all] [--cpu]
+    OPENBLAS_NUM_THREADS=1 python bench/shift.py [--repeat N] [--all | --cases GLOB] [--cpu]
 
 ``--all`` times every shipped robotized case in turn (issue 11 asks each to be
-within 1.5x of its bare model) and prints one table per case.
+within 1.5x of its bare model) and prints one table per case; ``--cases GLOB``
+times the shipped cases that match.
 
 (OpenBLAS threads can make the 40x40 LU factorizations of RADAU5 much slower on
 a 2-core machine; the library cannot change that after numpy is loaded.)
@@ -45,8 +46,10 @@ def main():
     parser.add_argument("--cpu", action="store_true", help="time this process's CPU, not the wall (shared machine)")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--all", action="store_true", help="every shipped robotized case, one table each")
+    parser.add_argument("--cases", help="glob of shipped cases to time instead (e.g. 'robotized_*motor.toml')")
     arguments = parser.parse_args()
-    for path in sorted(CASES.glob("robotized_*.toml")) if arguments.all else [CASE]:
+    pattern = arguments.cases or ("robotized_*.toml" if arguments.all else None)
+    for path in sorted(CASES.glob(pattern)) if pattern else [CASE]:
         report(path, arguments.repeat, time.process_time if arguments.cpu else time.perf_counter)
 
 

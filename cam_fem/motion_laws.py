@@ -196,8 +196,16 @@ class MotionLaw:
             ``(h, dh/dtheta, d2h/dtheta2)``.
         """
         u = theta / self.rise_angle
-        y, dy, ddy, _ = self._shape(ops.minimum(ops.maximum(u, 0.0), 1.0), ops)
         lift, beta = self.lift_total, self.rise_angle
+        if isinstance(theta, (int, float)) and ops is SCALAR_OPS:
+            # one angle: the dwells by comparison, the same floats as the formula below
+            if u > 1.0:
+                return lift, 0.0, 0.0
+            if u < 0.0:
+                return 0.0, 0.0, 0.0
+            y, dy, ddy, _ = self._shape(u, ops)
+            return lift * y, lift / beta * dy, lift / beta**2 * ddy
+        y, dy, ddy, _ = self._shape(ops.minimum(ops.maximum(u, 0.0), 1.0), ops)
         return (
             ops.where(u > 1.0, lift, ops.where(u < 0.0, 0.0, lift * y)),
             ops.where(u > 1.0, 0.0, ops.where(u < 0.0, 0.0, lift / beta * dy)),

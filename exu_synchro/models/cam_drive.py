@@ -20,6 +20,11 @@ condition to the phase events.
     generalized force on ``theta`` is ``-dV/dtheta = -h'(theta) sum_i F_i``,
     so the flank power on the pin, ``sum F_i w_i'``, and on the cam,
     ``-sum F_i s'``, cancel up to the flank contact's own storage and damping.
+    With the linear flank law the groove is a guide moved by ``theta``
+    (:meth:`MotorDrivenCam.motion`, the guide contacts' ``driver``) and the
+    torque line a compiled force (:meth:`MotorDrivenCam.compiled_forces`);
+    with the Hertz line law the reaction and the torque are part of the Python
+    flank force (:meth:`MotorDrivenCam.add_reaction`).
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ import numpy as np
 
 from cam_fem import motion_laws
 
-from .phases import Event
+from .phases import CompiledForce, Event
 
 __all__ = ["ConstantSpeedCam", "MotorDrivenCam", "cam_drive"]
 
@@ -47,6 +52,8 @@ class ConstantSpeedCam:
     #: generalized coordinates the drive adds to the model, and their names
     coordinates = 0
     coordinate_names = ()
+    #: the coordinate that moves the groove (none: time does)
+    guide_driver = None
 
     def __init__(self, law, speed: float):
         self.law = law
@@ -86,6 +93,10 @@ class ConstantSpeedCam:
         return state.t - self.rise_time
 
     def failure_events(self) -> tuple:
+        return ()
+
+    def compiled_forces(self, phases) -> tuple:
+        """A prescribed cam applies no force of its own."""
         return ()
 
     def add_mass(self, mass: np.ndarray) -> None:
@@ -139,6 +150,8 @@ class MotorDrivenCam:
         self.initial_speed = float(initial_speed)
         #: slope dT/dtheta' of the torque-speed line [N m s]
         self.torque_slope = -self.stall_torque / self.no_load_speed
+        #: the cam angle moves the groove
+        self.guide_driver = self.index
 
     def torque(self, speed):
         """Motor torque at the cam [N m] at cam speed ``speed`` (braking above the no-load speed)."""
@@ -159,6 +172,24 @@ class MotorDrivenCam:
         """
         theta = q[self.index]
         return self.law.lift(theta), self.law.velocity(theta) * v[self.index]
+
+    def motion(self, theta, ops=None):
+        """Groove centre over the cam angle, ``(h, h', h'')`` at ``theta``: the guide motion of the flanks.
+
+        Derivatives in ``theta``; held at 0 before and at the lift after the rise. One formula for floats,
+        arrays and compiled expressions (:class:`cam_fem.motion_laws.Operations`).
+        """
+        if ops is None:
+            ops = motion_laws.SCALAR_OPS if isinstance(theta, (int, float)) else motion_laws.ARRAY_OPS
+        return self.law.kinematics(theta, ops)
+
+    def compiled_forces(self, phases) -> tuple:
+        """The motor's torque line on ``theta`` in every one of ``phases``, as a compiled force named ``motor``."""
+
+        def torque_line(q, v, ops=None):
+            return (self.stall_torque + self.torque_slope * v[0],)
+
+        return (CompiledForce((self.index,), torque_line, tuple(phases), "motor"),)
 
     def rise_progress(self, state) -> float:
         """Event function: the cam angle past the rise angle."""

@@ -72,7 +72,7 @@ def build_gearshift_model(case) -> PhaseModel:
         stiffness_matrix=stiffness,
         damping_matrix=damping,
         contacts=parts.flank_contacts(),
-        compiled_forces=synchronizer.compiled_forces(),
+        compiled_forces=synchronizer.compiled_forces() + parts.compiled_cam_forces(phases),
         power_terms=lambda t, q, v, phase: parts.powers(force_phase(phase), t, q, v, marks),
         stacked_power_terms=parts.stacked_power_terms,
         outputs=outputs,

@@ -23,11 +23,12 @@ with their Jacobian refreshed at a contact change
 and the strikes at the case's contact step
 (:mod:`exu_synchro.solvers.contact_steps`), meet RADAU5 on the shipped
 constant-speed shifts within 5e-5 on times and peak pin force, the same
-strikes, energy balances below 1e-5 (docs/gearshift.md). Two cases stay a
-Python force: the Hertz line law; and the motor-driven cam (the groove
-follows a coordinate, not time, and the flanks react on the cam). The pin
-root is tied to the sleeve by the lumped axial spring-damper of the beam/fork
-and held in rotation by its torsional spring.
+strikes, energy balances below 1e-5 (docs/gearshift.md). With a
+motor-driven cam the guide contacts take the cam angle as their driver (the
+groove follows ``h(theta)`` and the flanks react on the cam) and the motor's
+torque line is a compiled force. The Hertz line law stays a Python force. The
+pin root is tied to the sleeve by the lumped axial spring-damper of the
+beam/fork and held in rotation by its torsional spring.
 
 Dog-teeth contact is written in the developed view at the impact radius with
 the sleeve tooth as a point and the gear teeth widened by it (both roofs have
@@ -94,9 +95,8 @@ class GearshiftParts:
         self.law = motion_laws.by_name(
             case.cam.motion_law, case.cam.lift, case.cam.rise_angle, case.cam.law_coefficients
         )
-        #: the flanks run as compiled guide contacts (linear law, a cam turning at constant speed); else they
-        #: are a Python force
-        self.compiled_flanks = law == "linear" and case.cam.drive == "constant_speed"
+        #: the flanks run as compiled guide contacts (the linear law); the Hertz line law is a Python force
+        self.compiled_flanks = law == "linear"
         self.pin = PinModel(
             section,
             engaged,
@@ -181,9 +181,16 @@ class GearshiftParts:
                 tuple(self.pin.foundation_damping_time * stiffness),
                 self.pin.backlash,
                 self.cam.motion,
-                name="flanks",
+                # a motor-driven cam takes the flank reaction: the contacts' work is then their net loss
+                name="flanks" if self.cam.guide_driver is None else "flank_contact",
+                driver=self.cam.guide_driver,
             ),
         )
+
+    def compiled_cam_forces(self, phases) -> tuple:
+        """The cam drive's own compiled forces (a motor's torque line) in ``phases``, when the flanks are compiled;
+        with the Python flank law the drive's torque is part of that force (:meth:`force`)."""
+        return self.cam.compiled_forces(phases) if self.compiled_flanks else ()
 
     # -- matrices --------------------------------------------------------------
     def matrices(self):

@@ -86,6 +86,14 @@ class GuideContacts:
     :meth:`forces` integrate the same equation (measured equality:
     tests/exu_synchro/models/test_phases.py).
 
+    With a ``driver`` the guide is not moved by time but by a coordinate of
+    the model (a cam turned by a motor): ``x = q[driver]``, the centre is
+    ``s = h(x)``, its speed ``s' = h'(x) x'``, and the flanks react on the
+    driver with ``Q_x = -h'(x) sum_i Q_i`` (the contact potential depends on
+    ``x_i - h(x)`` only). The contacts then exchange work with the model on
+    both sides: their power is ``sum_i Q_i (x_i' - s')``, minus the rate of
+    the flank springs' energy and the flank damping.
+
     Parameters
     ----------
     coordinates : tuple of int
@@ -95,9 +103,12 @@ class GuideContacts:
     backlash : float
         Clearance ``c`` [m] between the flanks (>= 0).
     motion : GuideMotion
-        The guide centre.
+        The guide centre over time; with a ``driver``, over the driver
+        coordinate (``motion(x, ops) -> (h, h', h'')``, derivatives in ``x``).
     name : str
         Key of the contacts' power in the energy bookkeeping.
+    driver : int, optional
+        Index of the coordinate that moves the guide (``None``: time does).
     """
 
     coordinates: tuple
@@ -106,6 +117,7 @@ class GuideContacts:
     backlash: float
     motion: GuideMotion
     name: str = "guide"
+    driver: int | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "_index", np.asarray(self.coordinates, dtype=int))
@@ -114,13 +126,21 @@ class GuideContacts:
         if not (self._index.shape == self._k.shape == self._d.shape):
             raise ValueError("one stiffness and one damping per guide contact")
 
+    def centre(self, t, q, v):
+        """Guide centre ``(s, s')`` at time ``t`` (a float, or one per state of a stack of ``q``, ``v``)."""
+        if self.driver is None:
+            return self.motion(t)[:2]
+        x, x_dot = np.asarray(q)[..., self.driver], np.asarray(v)[..., self.driver]
+        s, slope, _ = self.motion(x if x.ndim else float(x))
+        return s, slope * x_dot
+
     def relative(self, t, q, v):
         """Positions and rates relative to the guide centre, ``(r, r')`` per contact.
 
         ``q``, ``v`` are state vectors or stacks of them (last axis: the
         coordinates; ``t`` then has one entry per state).
         """
-        s, s_dot, _ = self.motion(t)
+        s, s_dot = self.centre(t, q, v)
         if not isinstance(s, float):
             # one guide position per state of a stack
             s, s_dot = np.asarray(s)[..., None], np.asarray(s_dot)[..., None]
@@ -141,19 +161,49 @@ class GuideContacts:
         return force, -self._k * touching, -self._d * touching
 
     def add_force(self, t, q, v, total: np.ndarray) -> np.ndarray:
-        """Add the generalized contact forces to ``total`` (length n) and return it."""
-        total[self._index] += self._contact(t, q, v)[1]
+        """Add the generalized contact forces (and a driver's reaction) to ``total`` (length n) and return it."""
+        force = self._contact(t, q, v)[1]
+        total[self._index] += force
+        if self.driver is not None:
+            total[self.driver] -= self.motion(float(q[self.driver]))[1] * float(np.sum(force))
         return total
 
     def add_jacobian(self, t, q, v, d_q: np.ndarray, d_v: np.ndarray):
-        """Add ``dQ/dq`` and ``dQ/dq'`` (diagonal) to the (n, n) matrices."""
-        _, force_q, force_v = self.forces(t, q, v)
-        d_q[self._index, self._index] += force_q
-        d_v[self._index, self._index] += force_v
+        """Add ``dQ/dq`` and ``dQ/dq'`` to the (n, n) matrices (diagonal, and a driver's row and column).
+
+        With ``Q_i`` a function of ``x_i - h(x)`` and ``x_i' - h'(x) x'``::
+
+            dQ_i/dx  = -(k_i' h' + d_i' h'' x'),   dQ_i/dx' = -d_i' h'
+            dQ_x/dx_i = -h' k_i',                 dQ_x/dx_i' = -h' d_i'
+            dQ_x/dx  = -h'' sum Q_i - h' sum dQ_i/dx,   dQ_x/dx' = -h' sum dQ_i/dx'
+
+        where ``k_i' = dQ_i/dx_i`` and ``d_i' = dQ_i/dx_i'``.
+        """
+        force, force_q, force_v = self.forces(t, q, v)
+        index = self._index
+        d_q[index, index] += force_q
+        d_v[index, index] += force_v
+        if self.driver is None:
+            return
+        driver, speed = self.driver, float(v[self.driver])
+        _, slope, curvature = self.motion(float(q[driver]))
+        by_driver = -(force_q * slope + force_v * curvature * speed)
+        by_driver_speed = -force_v * slope
+        d_q[index, driver] += by_driver
+        d_v[index, driver] += by_driver_speed
+        d_q[driver, index] -= slope * force_q
+        d_v[driver, index] -= slope * force_v
+        d_q[driver, driver] -= curvature * float(np.sum(force)) + slope * float(np.sum(by_driver))
+        d_v[driver, driver] -= slope * float(np.sum(by_driver_speed))
 
     def power(self, t, q, v):
-        """Power [W] of the flanks on the coordinates (one value per state of a stack)."""
-        return np.sum(self._contact(t, q, v)[1] * np.asarray(v)[..., self._index], axis=-1)
+        """Power [W] of the flanks on the coordinates, a driver's included (one value per state of a stack)."""
+        force = self._contact(t, q, v)[1]
+        power = np.sum(force * np.asarray(v)[..., self._index], axis=-1)
+        if self.driver is None:
+            return power
+        _, s_dot = self.centre(t, q, v)
+        return power - np.sum(force, axis=-1) * s_dot
 
 
 @dataclass(frozen=True)

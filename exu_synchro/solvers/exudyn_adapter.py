@@ -163,14 +163,15 @@ class ExudynSystem:
                     activeConnector=False,
                 )
             )
-        #: (ODE2 index of the guide coordinate, guide motion) per realised GuideContacts
-        self.guides = []  # (node, motion) until Assemble assigns the indices
+        self.guides = []  # (node, coordinate, motion, timed) until Assemble assigns the indices
         # the compiled expressions must live as long as the items that evaluate them
         self._symbolic_functions = []
         self._guide_functions = []
         ground_coordinate = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+        #: (link node, driver) per guide moved by a coordinate, until Assemble assigns the copy's index
+        self._driven_links = []
         for contacts in model.contacts:
-            self._add_guide(contacts, ground_coordinate)
+            self._add_guide(contacts, ground_coordinate, ground_marker)
         #: (CoordinateSpringDamper object, its force, ODE2 indices of the copy) per CompiledForce
         self._compiled = [
             self._add_compiled_force(compiled, ground, ground_coordinate) for compiled in model.compiled_forces
@@ -183,7 +184,15 @@ class ExudynSystem:
         }
         mbs.Assemble()
         self._ae_index = {name: mbs.systemData.GetObjectLTGAE(obj)[0] for name, obj in self._constraint_objects.items()}
-        self.guides = [(mbs.systemData.GetNodeLTGODE2(guide)[0], motion) for guide, motion in self.guides]
+        #: (ODE2 index of the guide coordinate, guide motion, whether time moves it) per realised GuideContacts
+        self.guides = [
+            (mbs.systemData.GetNodeLTGODE2(guide)[coordinate], motion, timed)
+            for guide, coordinate, motion, timed in self.guides
+        ]
+        #: (ODE2 index of the driver's copy, of the guide coordinate, the driver, the guide motion) per driven guide
+        self._driven = [
+            (*mbs.systemData.GetNodeLTGODE2(link)[:2], driver, motion) for link, driver, motion in self._driven_links
+        ]
         self._compiled = [
             (connector, compiled, mbs.systemData.GetNodeLTGODE2(copy)[: len(compiled.coordinates)])
             for connector, compiled, copy in self._compiled
@@ -202,8 +211,40 @@ class ExudynSystem:
         mbs.SetPreStepUserFunction(self._pre_step)
         self._solver.InitializeSolver(mbs, simulation)
 
-    def _add_guide(self, contacts, ground_coordinate):
-        """Guide coordinate on the compiled guide motion and one limit-stop connector per contact."""
+    def _add_guide(self, contacts, ground_coordinate, ground_coordinates):
+        """Guide coordinate on the guide motion and one limit-stop connector per contact."""
+        mbs = self.mbs
+        if contacts.driver is None:
+            guide_marker = self._add_timed_guide(contacts, ground_coordinate)
+        else:
+            guide_marker = self._add_driven_guide(contacts, ground_coordinates)
+        gaps, _ = contacts.relative(0.0, self.model.initial_positions, self.model.initial_velocities)
+        half = 0.5 * contacts.backlash
+        for coordinate, stiffness, damping, gap in zip(
+            contacts.coordinates, contacts.stiffness, contacts.damping, gaps
+        ):
+            # data coordinate 2 is the contact state: the penetration beyond a stop (signed), 0 if free
+            state = gap - half if gap > half else (gap + half if gap < -half else 0.0)
+            contact_state = mbs.AddNode(
+                items.NodeGenericData(numberOfDataCoordinates=3, initialCoordinates=[0.0, 0.0, state])
+            )
+            coordinate_marker = mbs.AddMarker(
+                items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(coordinate))
+            )
+            mbs.AddObject(
+                items.ObjectConnectorCoordinateSpringDamperExt(
+                    markerNumbers=[guide_marker, coordinate_marker],
+                    nodeNumber=contact_state,
+                    useLimitStops=True,
+                    limitStopsUpper=half,
+                    limitStopsLower=-half,
+                    limitStopsStiffness=float(stiffness),
+                    limitStopsDamping=float(damping),
+                )
+            )
+
+    def _add_timed_guide(self, contacts, ground_coordinate):
+        """A guide coordinate held on the guide motion over time, compiled; returns its marker."""
         mbs = self.mbs
         s0, s0_dot, _ = contacts.motion(0.0)
         guide = mbs.AddNode(
@@ -232,31 +273,52 @@ class ExudynSystem:
         mbs.SetObjectParameter(motion, "offsetUserFunction", function)
         self._symbolic_functions.append(function)
         self._guide_functions.append(function)
-        gaps, _ = contacts.relative(0.0, self.model.initial_positions, self.model.initial_velocities)
-        half = 0.5 * contacts.backlash
-        for coordinate, stiffness, damping, gap in zip(
-            contacts.coordinates, contacts.stiffness, contacts.damping, gaps
-        ):
-            # data coordinate 2 is the contact state: the penetration beyond a stop (signed), 0 if free
-            state = gap - half if gap > half else (gap + half if gap < -half else 0.0)
-            contact_state = mbs.AddNode(
-                items.NodeGenericData(numberOfDataCoordinates=3, initialCoordinates=[0.0, 0.0, state])
+        self.guides.append((guide, 0, contacts.motion, True))
+        return guide_marker
+
+    def _add_driven_guide(self, contacts, ground_coordinates):
+        """A guide coordinate tied to its driver coordinate by ``s = h(x)``; returns its marker.
+
+        A massless link node holds a copy of the driver ``x`` and the guide ``s``: the flanks' reaction reaches
+        the driver through the constraint, and the link adds no inertia. Exudyn's nonlinear coordinate
+        constraint takes its law and Jacobian as Python functions of the link's two coordinates (its symbolic
+        form does not take the constraint's arguments): two small calls per Newton iteration, against a Python
+        force law on the whole body.
+        """
+        mbs, driver, motion = self.mbs, contacts.driver, contacts.motion
+        x0, x0_dot = float(self.model.initial_positions[driver]), float(self.model.initial_velocities[driver])
+        s0, slope0, _ = motion(x0)
+        link = mbs.AddNode(
+            items.NodeGenericODE2(
+                numberOfODE2Coordinates=2,
+                referenceCoordinates=[0.0, 0.0],
+                initialCoordinates=[x0, s0],
+                initialCoordinates_t=[x0_dot, slope0 * x0_dot],
             )
-            coordinate_marker = mbs.AddMarker(
-                items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(coordinate))
+        )
+        mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=[link], massMatrix=np.zeros((2, 2))))
+        driver_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(driver)))
+        copy_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=link, coordinate=0))
+        mbs.AddObject(items.CoordinateConstraint(markerNumbers=[driver_marker, copy_marker]))
+
+        def guide_law(mbs, t, itemNumber, q, q_t, velocityLevel):
+            return [q[1] - motion(q[0])[0]]
+
+        def guide_jacobian(mbs, t, itemNumber, q, q_t, velocityLevel):
+            return [[-motion(q[0])[1], 1.0]]
+
+        mbs.AddObject(
+            items.ObjectConnectorCoordinateVector(
+                markerNumbers=[mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=link)), ground_coordinates],
+                scalingMarker0=np.zeros((1, 2)),
+                scalingMarker1=np.zeros((1, 0)),
+                constraintUserFunction=guide_law,
+                jacobianUserFunction=guide_jacobian,
             )
-            mbs.AddObject(
-                items.ObjectConnectorCoordinateSpringDamperExt(
-                    markerNumbers=[guide_marker, coordinate_marker],
-                    nodeNumber=contact_state,
-                    useLimitStops=True,
-                    limitStopsUpper=half,
-                    limitStopsLower=-half,
-                    limitStopsStiffness=float(stiffness),
-                    limitStopsDamping=float(damping),
-                )
-            )
-        self.guides.append((guide, contacts.motion))
+        )
+        self._driven_links.append((link, driver, motion))
+        self.guides.append((link, 1, motion, False))
+        return mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=link, coordinate=1))
 
     def _add_compiled_force(self, compiled, ground, ground_coordinate):
         """Massless copy of the force's coordinates and the connector that applies the compiled law to it."""
@@ -450,6 +512,7 @@ class ExudynSystem:
         full = data.GetODE2Coordinates_t()
         full[: self.model.size] = velocities
         self._move_copies(full)
+        self._move_driven(full)
         for configuration in (exu.ConfigurationType.Current, exu.ConfigurationType.Initial):
             data.SetODE2Coordinates_t(full, configuration)
         self.restart()
@@ -498,8 +561,10 @@ class ExudynSystem:
         is moved along ``M^-1 G^T`` onto ``G a = y''`` (:func:`project_velocities`), so that ``M a = Q + G^T
         lambda`` holds with the entry multipliers, and the copies of compiled forces follow their coordinates.
         """
-        for index, motion in self.guides:
-            accelerations[index] = motion(t)[2]
+        for index, motion, timed in self.guides:
+            if timed:
+                accelerations[index] = motion(t)[2]
+        self._move_driven(accelerations, second_derivative=True)
         targets = self.constraint_targets(t) if self._moving else {}
         prescribed = np.array([target[2] for target in targets.values()], dtype=float)
         if not np.any(prescribed):
@@ -513,6 +578,20 @@ class ExudynSystem:
         """The copies of compiled forces move with their coordinates: copy theirs in ``full`` (all ODE2 entries)."""
         for _, compiled, indices in self._compiled:
             full[indices] = full[list(compiled.coordinates)]
+
+    def _move_driven(self, full: np.ndarray, second_derivative: bool = False):
+        """A driven guide and its driver's copy follow the driver: write their rates (or accelerations) in ``full``.
+
+        ``s' = h'(x) x'``; ``s'' = h''(x) x'^2 + h'(x) x''``.
+        """
+        if not self._driven:
+            return
+        data = self.mbs.systemData
+        positions, rates = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
+        for copy, guide, driver, motion in self._driven:
+            _, slope, curvature = motion(float(positions[driver]))
+            full[copy] = full[driver]
+            full[guide] = slope * full[driver] + (curvature * rates[driver] ** 2 if second_derivative else 0.0)
 
     def _pre_step(self, mbs, t_end):
         # Exudyn calls this before every step with the step's END time; the

@@ -56,7 +56,7 @@ def integrate_exudyn(
     start = time.perf_counter()
     system = ExudynSystem(model, settings)
     recorder = Recorder(model, "exudyn")
-    stepper = ContactDrivenSteps(model, settings, [index for index, _ in system.guides])
+    stepper = ContactDrivenSteps(model, settings, [index for index, *_ in system.guides])
     t = 0.0
     steps = 0
 

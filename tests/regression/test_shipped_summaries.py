@@ -28,7 +28,12 @@ contact-driven step (issue 11): Exudyn moved onto RADAU5 (phase I ends at 41.194
 ms, RADAU5 41.195; shift and synchronization times within 2e-5, peak pin force 1.3e-5, energy
 balances 4e-5 -> 2e-6 to 7e-6; 3084-3664 steps instead of 3523-4659), RADAU5 moved by 1e-7 (its
 flank law is now the guide contacts' one, whose damper is not cut off at zero; 15 % more steps);
-every other case agreed to 1e-9. The cases
+every other case agreed to 1e-9. The motor-driven 2->3 shift was re-taken when its flanks went onto
+the limit stops with the cam angle as the guide's driver (issue 11): Exudyn moved onto RADAU5 (phase
+I ends at 51.56334 instead of 51.56264 ms, RADAU5 51.56334; cam speed at ring contact 18.44046
+instead of 18.44029 rad/s, RADAU5 18.44046; shift time +1e-6 relative, peak pin force +2e-6), RADAU5
+moved by 5e-8 to 4e-7 (the flank damper is no longer cut off at zero; 7 % more steps); every other
+case agreed to 1e-9. The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
 recordings agreed bitwise), another CPU may still round differently, and that

@@ -18,7 +18,7 @@ from exu_synchro.cases import parse_case
 from exu_synchro.cli import main
 from exu_synchro.comparison import demo_case_files
 from exu_synchro.comparison.metrics import case_metrics
-from exu_synchro.models.gearshift import gearshift_parts, groove_kinematics
+from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts, groove_kinematics
 from exu_synchro.units import RPM
 
 CASES = Path(__file__).resolve().parents[3] / "cases"
@@ -64,13 +64,16 @@ def test_motor_work_goes_to_cam_inertia_and_groove(motor_result, case_data):
     reaction's sign wrong the groove work would enter with a plus. The net work of the flank
     contact on pin and cam (minus its spring storage and damping, microns of deflection) must be
     a small loss, and the cam must slow down while the synchronization load builds up. Tolerance
-    1e-5: both works are trapezoidal sums of sampled powers at the 0.05 ms step (measured 8e-7).
+    5e-5: both works are trapezoidal sums of sampled powers at the 0.05 ms step, and Exudyn holds
+    the groove on h(theta) at position level only (index-3 generalized-alpha): the groove speed the
+    flank dampers see is off h'(theta) theta' by up to 6e-6 m/s, 3e-5 of its peak, while the cam
+    work here is summed from h'(theta) theta' (measured 2.5e-5; 8e-7 with the Python flank law).
     """
     m = motor_result.metrics
     inertia = case_data(MOTOR)["cam"]["motor"]["inertia_kgm2"]
     speed = motor_result["cam_speed"]
     cam_kinetic_change = 0.5 * inertia * (speed[-1] ** 2 - speed[0] ** 2)
-    assert m["motor_work"] == pytest.approx(cam_kinetic_change + m["cam_work"], rel=1e-5)
+    assert m["motor_work"] == pytest.approx(cam_kinetic_change + m["cam_work"], rel=5e-5)
     flank_contact = motor_result.history.supplied_work["flank_contact"]
     assert -1e-3 * m["motor_work"] < flank_contact < 0.0
     assert m["energy_balance_error"] < 1e-3
@@ -78,34 +81,59 @@ def test_motor_work_goes_to_cam_inertia_and_groove(motor_result, case_data):
     assert m["cam_speed_min_in_synchronization"] < m["cam_speed_at_ring_contact"]
 
 
-def test_analytic_jacobian_matches_finite_differences(motor_result, case_data):
-    """dQ/dq and dQ/dv of the phase II forces (pin loaded on the drive flank) by central differences.
+def _flank_laws(case_data, foundation):
+    """``(force, jacobian)`` of the flanks on a motor-driven cam, functions of ``(t, q, v)``.
 
-    Exudyn and RADAU5 both use the analytic Jacobian; the cam row and column are new. Steps:
-    1e-10 m / 1e-8 rad and 1e-7 m/s / 1e-5 rad/s (the flank law is smooth away from its
-    contact edges: every engaged node is either well loaded or well off the flank here).
+    The linear law: the guide contacts driven by the cam angle (what both integrators run); the Hertz line
+    law: the Python flank law of phase II with the cam's reaction (:meth:`MotorDrivenCam.add_jacobian`).
     """
+    data = case_data(MOTOR)
+    data["pin"]["foundation"] = foundation
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # provenance warnings are tested elsewhere
-        parts = gearshift_parts(parse_case(case_data(MOTOR)))
+        case = parse_case(data)
+    if foundation == "hertz_line":
+        parts = gearshift_parts(case)
+        return parts.cam.index, (lambda t, q, v: parts.force("II", t, q, v)), (
+            lambda t, q, v: parts.jacobian("II", t, q, v)
+        )
+    (contacts,) = build_gearshift_model(case).contacts
+
+    def jacobian(t, q, v):
+        d_q, d_v = np.zeros((q.size, q.size)), np.zeros((q.size, q.size))
+        contacts.add_jacobian(t, q, v, d_q, d_v)
+        return d_q, d_v
+
+    return contacts.driver, (lambda t, q, v: contacts.add_force(t, q, v, np.zeros(q.size))), jacobian
+
+
+@pytest.mark.parametrize("foundation", ["linear", "hertz_line"])
+def test_analytic_jacobian_matches_finite_differences(motor_result, case_data, foundation):
+    """dQ/dq and dQ/dv of the flanks on the pin and the cam (pin loaded on the drive flank) by central differences.
+
+    Exudyn (the Python law's) and RADAU5 use the analytic Jacobian; the cam row and column couple the cam angle
+    with the pin. Steps: 1e-10 m / 1e-8 rad and 1e-7 m/s / 1e-5 rad/s (the flank laws are smooth away from their
+    contact edges: every engaged node is either well loaded or well off the flank here).
+    """
+    cam, force, jacobian = _flank_laws(case_data, foundation)
     phases = motor_result["engine_phase"]
     index = int(np.flatnonzero(phases == "II")[len(np.flatnonzero(phases == "II")) // 2])
     history = motor_result.history
     t, q, v = motor_result.time[index], history.positions[index], history.velocities[index]
-    cam = parts.cam.index
-    analytic_q, analytic_v = parts.jacobian("II", t, q, v)
+    analytic_q, analytic_v = jacobian(t, q, v)
     for analytic, state, steps in ((analytic_q, "q", (1e-10, 1e-8)), (analytic_v, "v", (1e-7, 1e-5))):
         numeric = np.zeros_like(analytic)
-        for j in range(parts.size):
+        for j in range(q.size):
             step = steps[1] if j == cam else steps[0]
             shifted = []
             for sign in (1.0, -1.0):
                 x = {"q": q.copy(), "v": v.copy()}
                 x[state][j] += sign * step
-                shifted.append(parts.force("II", t, x["q"], x["v"]))
+                shifted.append(force(t, x["q"], x["v"]))
             numeric[:, j] = (shifted[0] - shifted[1]) / (2.0 * step)
         scale = np.abs(analytic).max()
         assert np.abs(numeric - analytic).max() < 1e-6 * scale, state
+        assert np.abs(analytic[cam]).max() > 0.0 and np.abs(analytic[:, cam]).max() > 0.0, state
         assert np.abs(numeric[cam] - analytic[cam]).max() < 1e-6 * np.abs(analytic[cam]).max(), state
         assert np.abs(numeric[:, cam] - analytic[:, cam]).max() < 1e-6 * np.abs(analytic[:, cam]).max(), state
 

@@ -151,16 +151,18 @@ def test_both_integrators_integrate_the_same_guide_contacts():
 @pytest.mark.parametrize(
     "case_name, changes, compiled",
     [
-        ("robotized_2to3_cycloidal", {}, True),
-        ("robotized_2to3_cycloidal", {("cam", "motion_law"): "constant_speed"}, True),
-        ("robotized_2to3_cycloidal", {("pin", "foundation"): "hertz_line"}, False),
-        ("robotized_2to3_cycloidal_motor", {}, False),
+        ("robotized_2to3_cycloidal", {}, ["cone"]),
+        ("robotized_2to3_cycloidal", {("cam", "motion_law"): "constant_speed"}, ["cone"]),
+        ("robotized_2to3_cycloidal", {("pin", "foundation"): "hertz_line"}, None),
+        ("robotized_2to3_cycloidal_motor", {}, ["cone", "motor"]),
+        ("robotized_2to3_cycloidal_motor", {("pin", "foundation"): "hertz_line"}, None),
     ],
 )
 def test_which_laws_run_compiled(case_data, case_name, changes, compiled):
-    """With the linear flank law on a cam turning at constant speed, whatever its groove law (the constant-speed
-    one with its velocity steps too), the flanks are guide contacts and the cone a compiled force: no phase calls
-    Python. The Hertz line law and the motor-driven cam keep the Python flank law (and cone) in every phase.
+    """With the linear flank law, whatever the groove law (the constant-speed one with its velocity steps too) and
+    the cam drive, the flanks are guide contacts (moved by the cam angle when a motor turns the cam), the cone
+    (phase II) and the motor's torque line (every phase) compiled forces: no phase calls Python. The Hertz line law
+    keeps the Python flank law (and cone, and the motor) in every phase.
     """
 
     data = case_data(case_name)
@@ -169,8 +171,13 @@ def test_which_laws_run_compiled(case_data, case_name, changes, compiled):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         model = build_gearshift_model(parse_case(data))
-    assert bool(model.contacts) == compiled
-    assert [force.phases for force in model.compiled_forces] == ([("II",)] if compiled else [])
+    assert bool(model.contacts) == (compiled is not None)
+    assert [force.name for force in model.compiled_forces] == (compiled or [])
+    for force in model.compiled_forces:
+        assert force.phases == (("II",) if force.name == "cone" else tuple(model.phases))
+    if model.contacts:
+        motor = "motor" in (compiled or [])
+        assert model.contacts[0].driver == (model.size - 1 if motor else None)
     with_python_force = sorted(name for name, phase in model.phases.items() if phase.force is not None)
     assert with_python_force == ([] if compiled else sorted(model.phases))
 
