@@ -148,6 +148,86 @@ def test_both_integrators_integrate_the_same_guide_contacts():
     assert exudyn.positions[-1, 0] == pytest.approx(radau.positions[-1, 0], abs=1e-6 * SWING)
 
 
+CAM_INERTIA = MASS * SWING**2  # the mass in the guide weighs as much on the cam as the cam itself at h' = SWING
+CAM_TORQUE = 1e4 * CAM_INERTIA  # spins the bare cam to a quarter turn in 18 ms
+
+
+def swing_over_angle(theta, ops=None):
+    """Guide centre over the cam angle: ``h = CENTRE + SWING (1 - cos theta)`` and its two derivatives."""
+    cos, sin = (np.cos, np.sin) if ops is None else (ops.cos, ops.sin)
+    return CENTRE + SWING * (1.0 - cos(theta)), SWING * sin(theta), SWING * cos(theta)
+
+
+def test_both_integrators_integrate_a_guide_driven_by_a_coordinate():
+    """A cam angle theta (inertia J, constant torque T) drives the guide of a mass m; the flanks react on the cam.
+
+    Exudyn (limit stops on a guide coordinate tied to theta by a nonlinear constraint) and RADAU5
+    (GuideContacts.forces with the driver's reaction and analytic Jacobian) agree; both close the energy
+    (cam and mass kinetic energy = the torque's work + the flanks' net work, a small loss); and both
+    follow the rigid limit, the mass riding the lower flank: ``(J + m h'^2) theta'' + m h' h'' theta'^2 = T``,
+    solved here by solve_ivp to 1e-11. The mass weighs as much on the cam as J at h' = SWING, so a
+    missing or wrong-signed reaction would miss the rigid limit by tens of percent.
+    """
+    from scipy.integrate import solve_ivp
+
+    from exu_synchro.models.phases import CompiledForce
+
+    quarter_turn = (Event("quarter turn", lambda s: s.q[1] - 0.5 * math.pi, None),)
+
+    def model():
+        contacts = GuideContacts((0,), (STIFFNESS,), (DAMPING,), BACKLASH, swing_over_angle, "flanks", driver=1)
+        torque = CompiledForce((1,), lambda q, v, ops=None: (CAM_TORQUE + 0.0 * v[0],), ("run",), "torque")
+        phases = {"run": Phase("run", (), None, quarter_turn)}
+        x0 = CENTRE - 0.5 * BACKLASH  # at rest on the lower flank
+        return PhaseModel(
+            ["x", "theta"],
+            np.diag([MASS, CAM_INERTIA]),
+            [x0, 0.0],
+            [0.0, 0.0],
+            {},
+            phases,
+            "run",
+            1.0,
+            contacts=(contacts,),
+            compiled_forces=(torque,),
+        )
+
+    # the residuals scale with the cam torque, 4e-6 N m: Newton's absolute tolerance goes down with it (at 1e-8
+    # Newton stops early and the balance is off by 4e-4), the contact-switch tolerance with the 0.03 N flank load
+    settings = SolverSettings(
+        step_size=1e-5, spectral_radius=0.9, newton_absolute_tolerance=1e-13, contact_switch_tolerance=1e-5
+    )
+    exudyn = integrate(model(), "exudyn", settings=settings)
+    radau = integrate(model(), "radau", rtol=1e-9, atol=1e-13, output_interval=1e-5)
+
+    def rigid(t, y):
+        theta, rate = y
+        _, slope, curvature = swing_over_angle(theta)
+        return [rate, (CAM_TORQUE - MASS * slope * curvature * rate**2) / (CAM_INERTIA + MASS * slope**2)]
+
+    def quarter(t, y):
+        return y[0] - 0.5 * math.pi
+
+    quarter.terminal = True
+    limit = solve_ivp(rigid, (0.0, 1.0), [0.0, 0.0], rtol=1e-11, atol=1e-14, events=quarter)
+    time_rigid, rate_rigid = limit.t_events[0][0], limit.y_events[0][0][1]
+    free_rate = math.sqrt(2.0 * CAM_TORQUE / CAM_INERTIA * 0.5 * math.pi)
+    assert rate_rigid < 0.8 * free_rate  # the reaction matters
+    for history in (exudyn, radau):
+        kinetic = 0.5 * (MASS * history.velocities[-1, 0] ** 2 + CAM_INERTIA * history.velocities[-1, 1] ** 2)
+        work = history.supplied_work
+        # measured: 9e-8 (Exudyn at 0.01 ms), 3e-8 (RADAU5)
+        assert kinetic == pytest.approx(sum(work.values()), rel=1e-6)
+        assert -1e-3 * work["torque"] < work["flanks"] < 0.0
+        # the flank compliance (m a / k ~ 1e-9 m against SWING) and the start in the backlash: 1e-4
+        assert history.time[-1] == pytest.approx(time_rigid, rel=1e-4)
+        assert history.velocities[-1, 1] == pytest.approx(rate_rigid, rel=1e-4)
+    # measured: 5e-7, 3e-7, 3e-7
+    assert exudyn.time[-1] == pytest.approx(radau.time[-1], rel=1e-5)
+    assert exudyn.velocities[-1, 1] == pytest.approx(radau.velocities[-1, 1], rel=1e-5)
+    assert exudyn.velocities[-1, 0] == pytest.approx(radau.velocities[-1, 0], rel=1e-5)
+
+
 @pytest.mark.parametrize(
     "case_name, changes, compiled",
     [
