@@ -94,8 +94,10 @@ def _flank_laws(case_data, foundation):
         case = parse_case(data)
     if foundation == "hertz_line":
         parts = gearshift_parts(case)
-        return parts.cam.index, (lambda t, q, v: parts.force("II", t, q, v)), (
-            lambda t, q, v: parts.jacobian("II", t, q, v)
+        return (
+            parts.cam.index,
+            (lambda t, q, v: parts.force("II", t, q, v)),
+            (lambda t, q, v: parts.jacobian("II", t, q, v)),
         )
     (contacts,) = build_gearshift_model(case).contacts
 
