@@ -28,7 +28,7 @@ LAYERS = (
     "studies",
     "cli",
 )
-#: the only module that may import exudyn
+#: the only package whose modules may import exudyn
 EXUDYN_ADAPTER = "exu_synchro.solvers.exudyn_adapter"
 MAX_LINES = 600
 
@@ -140,9 +140,10 @@ def test_only_the_adapter_imports_exudyn():
         name
         for name, path in _modules().items()
         if name != EXUDYN_ADAPTER
+        and not name.startswith(EXUDYN_ADAPTER + ".")
         and any(target == "exudyn" or target.startswith("exudyn.") for target in _imports(name, path))
     ]
-    assert not offenders, f"modules importing exudyn besides {EXUDYN_ADAPTER}: {offenders}"
+    assert not offenders, f"modules importing exudyn outside {EXUDYN_ADAPTER}: {offenders}"
 
 
 def test_cam_fem_does_not_import_exu_synchro_or_exudyn():

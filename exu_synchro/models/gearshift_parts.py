@@ -19,7 +19,7 @@ flank fast, Exudyn's limit-stop law, so the pin law is built with
 the constant-speed one with its velocity steps at the rise ends included: the
 step strikes the pin, which then rattles in the backlash, and the limit stops,
 with their Jacobian refreshed at a contact change
-(:data:`~exu_synchro.solvers.exudyn_adapter._GUIDE_CONTACT_JACOBIAN_REFRESH`)
+(:data:`~exu_synchro.solvers.exudyn_adapter.items._GUIDE_CONTACT_JACOBIAN_REFRESH`)
 and the strikes at the case's contact step
 (:mod:`exu_synchro.solvers.contact_steps`), meet RADAU5 on the shipped
 constant-speed shifts within 5e-5 on times and peak pin force, the same

@@ -1,0 +1,38 @@
+"""The only package that builds Exudyn items (Exudyn's camelCase stays here).
+
+:class:`ExudynSystem` realises a :class:`~exu_synchro.models.phases.PhaseModel` as
+
+- one ``NodeGenericODE2`` holding all generalized coordinates and one ``ObjectGenericODE2`` with the constant mass,
+  stiffness and damping matrices; its ``forceUserFunction`` is, per phase, none, the phase's
+  :class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled to an Exudyn symbolic expression (models of up to
+  six coordinates: longer symbolic vectors abort Exudyn) or a Python callback of the phase's ``force``,
+- one ``CoordinateVectorConstraint`` per constraint of the catalogue, switched with ``activeConnector`` and driven
+  through its ``offset``,
+- per :class:`~exu_synchro.models.phases.GuideContacts`: a guide coordinate (its own node) held on the guide motion
+  by a ``CoordinateConstraint`` whose offset is the motion compiled to a symbolic expression, and one
+  ``CoordinateSpringDamperExt`` with limit stops at ``-/+ backlash/2`` per contact (its data node holds the contact
+  state, which Exudyn updates after each Newton solve and iterates on when it changed),
+- per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its coordinates (a ``NodePoint`` tied
+  to them by ``CoordinateConstraint`` objects) and a ``CartesianSpringDamper`` on the copy whose spring force is the
+  compiled law, active in the force's phases (a law on the 40-coordinate body could not be compiled).
+
+Compiled items call no Python per step. Exudyn's notes printed on import are kept out of the user's output (a
+setting that changes a run is passed on as a warning), and no window is ever opened. Exudyn's ``SolveDynamic``
+cannot stop at an event, so the adapter exposes single steps of its generalized-alpha solver
+(``MainSolverImplicitSecondOrder``) plus save/restore of the full state; the event location lives in
+:mod:`exu_synchro.solvers.exudyn_loop`.
+
+Measured pitfalls of Exudyn 1.13 (docs/gearshift.md, docs/synchronizer.md): the time handed to the solver for a step
+is its end time, so rheonomic offsets are set for ``t + h`` before the step; the Jacobian is refreshed at every
+constraint switch (``solverSignalJacobianUpdate``), else modified Newton converges to a wrong solution. Exudyn's
+consistent initial accelerations leave out the prescribed accelerations of rheonomic constraints and guides: they
+are written in (tests/exu_synchro/solvers/test_switch_restarts.py).
+
+The package has two modules: :mod:`.items` imports Exudyn and assembles a model's items
+(:class:`~.items.ItemBuilder`: guides, compiled forces, compiled phase laws; the solver settings), and
+:mod:`.system` is :class:`ExudynSystem`: its state, the constraint switching and the stepping.
+"""
+
+from .system import ExudynSystem, SolverSettings
+
+__all__ = ["ExudynSystem", "SolverSettings"]

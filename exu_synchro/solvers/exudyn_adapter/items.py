@@ -1,0 +1,246 @@
+"""The Exudyn items a phase model is assembled from, and the solver settings (Exudyn is imported here).
+
+:class:`ItemBuilder` is the half of :class:`~exu_synchro.solvers.exudyn_adapter.system.ExudynSystem` that adds
+items: a guide coordinate per :class:`~exu_synchro.models.phases.GuideContacts` (on a compiled motion in time,
+or tied to its driver coordinate) with one limit-stop connector per contact, a connector on a massless copy
+per :class:`~exu_synchro.models.phases.CompiledForce`, and a phase's
+:class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled into the body's force function.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import warnings
+
+import numpy as np
+
+from ...models.compiled_laws import PhaseLaws
+from ..settings import SolverSettings
+from ..symbolic_laws import record_phase_laws, symbolic_operations
+
+_import_notes = io.StringIO()
+with contextlib.redirect_stdout(_import_notes):
+    import exudyn as exu
+    import exudyn.itemInterface as items
+    from exudyn.advancedUtilities import CreateSymbolicUserFunction
+    from exudyn.itemInterface import userFunctionArgsDict
+
+__all__ = ["COMPILED_BODY_SIZE", "ItemBuilder", "simulation_settings", "exu", "items"]
+
+# EXUDYN_SUPPRESS_UI_WINDOW_OPEN's effect without its note and its switch of the user's matplotlib backend to Agg
+exu.special.userInterface.SuppressAll(True)
+for _note in _import_notes.getvalue().splitlines():
+    if _note.strip() and "EXUDYN_SUPPRESS_UI_WINDOW_OPEN" not in _note:
+        warnings.warn(f"Exudyn: {_note.strip().removeprefix('NOTE: ')}", stacklevel=1)
+
+
+#: the operations of guide motions and compiled laws as Exudyn symbolic expressions
+_SYMBOLIC_OPS = symbolic_operations(exu.symbolic)
+
+
+#: the longest coordinate vector of a compiled force on the body (longer symbolic vectors abort Exudyn)
+COMPILED_BODY_SIZE = 6
+
+#: modified Newton's Jacobian refresh threshold with guide contacts: Exudyn's 0.5 keeps a Jacobian from before a
+#: limit stop changed its contact state (measured: 8 iterations at a contraction of 0.18 per step after a pin node
+#: met a flank); the Python flank law keeps Exudyn's default, with which its results were validated
+_GUIDE_CONTACT_JACOBIAN_REFRESH = 0.1
+
+
+def simulation_settings(settings: SolverSettings, end_time: float, steps: int, guide_contacts: bool):
+    """Exudyn simulation settings for ``steps`` generalized-alpha steps up to ``end_time``."""
+    simulation = exu.SimulationSettings()
+    integration = simulation.timeIntegration
+    integration.verboseMode = 0
+    integration.numberOfSteps = steps
+    integration.startTime = 0.0
+    integration.endTime = end_time
+    integration.generalizedAlpha.spectralRadius = settings.spectral_radius
+    integration.newton.relativeTolerance = settings.newton_relative_tolerance
+    integration.newton.absoluteTolerance = settings.newton_absolute_tolerance
+    integration.newton.useModifiedNewton = settings.modified_newton
+    if guide_contacts:
+        integration.newton.modifiedNewtonContractivity = _GUIDE_CONTACT_JACOBIAN_REFRESH
+    # every marker is a coordinate marker: the derivative of its Jacobian is zero, but for a driven guide's
+    # constraint s = h(x), whose -h''(x) lambda is ~1e-6 of the driver's inertia term in Newton's matrix
+    # (measured on the motor-cam shift: the same results with Exudyn's numerical derivative of it)
+    integration.newton.numericalDifferentiation.jacobianConnectorDerivative = False
+    integration.discontinuous.iterationTolerance = settings.contact_switch_tolerance
+    integration.discontinuous.ignoreMaxIterations = False
+    integration.adaptiveStep = False
+    simulation.solution.file.write = False
+    return simulation
+
+
+class ItemBuilder:
+    """Adds the items of a model's guides, compiled forces and compiled phase laws to ``self.mbs``.
+
+    Mixed into :class:`~exu_synchro.solvers.exudyn_adapter.system.ExudynSystem`, whose constructor sets what these
+    methods read (``mbs``, ``model``, the body node ``_node`` and body ``_body``) and the lists they fill.
+    """
+
+    def _add_guide(self, contacts, ground_coordinate, ground_coordinates):
+        """Guide coordinate on the guide motion and one limit-stop connector per contact."""
+        mbs = self.mbs
+        if contacts.driver is None:
+            guide_marker = self._add_timed_guide(contacts, ground_coordinate)
+        else:
+            guide_marker = self._add_driven_guide(contacts, ground_coordinates)
+        gaps, _ = contacts.relative(0.0, self.model.initial_positions, self.model.initial_velocities)
+        half = 0.5 * contacts.backlash
+        for coordinate, stiffness, damping, gap in zip(
+            contacts.coordinates, contacts.stiffness, contacts.damping, gaps
+        ):
+            # data coordinate 2 is the contact state: the penetration beyond a stop (signed), 0 if free
+            state = gap - half if gap > half else (gap + half if gap < -half else 0.0)
+            contact_state = mbs.AddNode(
+                items.NodeGenericData(numberOfDataCoordinates=3, initialCoordinates=[0.0, 0.0, state])
+            )
+            coordinate_marker = mbs.AddMarker(
+                items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(coordinate))
+            )
+            mbs.AddObject(
+                items.ObjectConnectorCoordinateSpringDamperExt(
+                    markerNumbers=[guide_marker, coordinate_marker],
+                    nodeNumber=contact_state,
+                    useLimitStops=True,
+                    limitStopsUpper=half,
+                    limitStopsLower=-half,
+                    limitStopsStiffness=float(stiffness),
+                    limitStopsDamping=float(damping),
+                )
+            )
+
+    def _add_timed_guide(self, contacts, ground_coordinate):
+        """A guide coordinate held on the guide motion over time, compiled; returns its marker."""
+        mbs = self.mbs
+        s0, s0_dot, _ = contacts.motion(0.0)
+        guide = mbs.AddNode(
+            items.NodeGenericODE2(
+                numberOfODE2Coordinates=1,
+                referenceCoordinates=[0.0],
+                initialCoordinates=[s0],
+                initialCoordinates_t=[s0_dot],
+            )
+        )
+        # the constraint prescribes the guide's motion; its mass only has to keep the Newton
+        # matrix well scaled: the mass of the coordinates it carries
+        mass = float(np.sum(np.diag(self.model.mass_matrix)[list(contacts.coordinates)]))
+        mbs.AddObject(
+            items.ObjectGenericODE2(
+                nodeNumbers=[guide], massMatrix=[[mass]], stiffnessMatrix=[[0.0]], dampingMatrix=[[0.0]]
+            )
+        )
+        guide_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=guide, coordinate=0))
+        motion = mbs.AddObject(items.CoordinateConstraint(markerNumbers=[ground_coordinate, guide_marker]))
+
+        def offset(mbs, t, itemNumber, lOffset):
+            return contacts.motion(t, _SYMBOLIC_OPS)[0]
+
+        function = CreateSymbolicUserFunction(mbs, offset, "offsetUserFunction", motion)
+        mbs.SetObjectParameter(motion, "offsetUserFunction", function)
+        self._symbolic_functions.append(function)
+        self._guide_functions.append(function)
+        self.guides.append((guide, 0, contacts.motion, True))
+        return guide_marker
+
+    def _add_driven_guide(self, contacts, ground_coordinates):
+        """A guide coordinate tied to its driver coordinate by ``s = h(x)``; returns its marker.
+
+        A massless link node holds a copy of the driver ``x`` and the guide ``s``: the flanks' reaction reaches
+        the driver through the constraint, and the link adds no inertia. Exudyn's nonlinear coordinate
+        constraint takes its law and Jacobian as Python functions of the link's two coordinates (its symbolic
+        form does not take the constraint's arguments): two small calls per Newton iteration, against a Python
+        force law on the whole body.
+        """
+        mbs, driver, motion = self.mbs, contacts.driver, contacts.motion
+        x0, x0_dot = float(self.model.initial_positions[driver]), float(self.model.initial_velocities[driver])
+        s0, slope0, _ = motion(x0)
+        link = mbs.AddNode(
+            items.NodeGenericODE2(
+                numberOfODE2Coordinates=2,
+                referenceCoordinates=[0.0, 0.0],
+                initialCoordinates=[x0, s0],
+                initialCoordinates_t=[x0_dot, slope0 * x0_dot],
+            )
+        )
+        mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=[link], massMatrix=np.zeros((2, 2))))
+        driver_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(driver)))
+        copy_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=link, coordinate=0))
+        mbs.AddObject(items.CoordinateConstraint(markerNumbers=[driver_marker, copy_marker]))
+
+        def guide_law(mbs, t, itemNumber, q, q_t, velocityLevel):
+            return [q[1] - motion(q[0])[0]]
+
+        def guide_jacobian(mbs, t, itemNumber, q, q_t, velocityLevel):
+            return [[-motion(q[0])[1], 1.0]]
+
+        mbs.AddObject(
+            items.ObjectConnectorCoordinateVector(
+                markerNumbers=[mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=link)), ground_coordinates],
+                scalingMarker0=np.zeros((1, 2)),
+                scalingMarker1=np.zeros((1, 0)),
+                constraintUserFunction=guide_law,
+                jacobianUserFunction=guide_jacobian,
+            )
+        )
+        self._driven_links.append((link, driver, motion))
+        self.guides.append((link, 1, motion, False))
+        return mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=link, coordinate=1))
+
+    def _add_compiled_force(self, compiled, ground, ground_coordinate):
+        """Massless copy of the force's coordinates and the connector that applies the compiled law to it."""
+        mbs = self.mbs
+        count = len(compiled.coordinates)
+        values = [
+            list(self.model.initial_positions[list(compiled.coordinates)]),
+            list(self.model.initial_velocities[list(compiled.coordinates)]),
+        ]
+        copy = mbs.AddNode(
+            items.NodePoint(
+                referenceCoordinates=[0.0] * 3,
+                initialCoordinates=values[0] + [0.0] * (3 - count),
+                initialVelocities=values[1] + [0.0] * (3 - count),
+            )
+        )
+        # no mass of its own: the constraints make the copy move with the coordinates
+        mbs.AddObject(items.MassPoint(nodeNumber=copy, mass=0.0))
+        for component in range(3):
+            copy_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=copy, coordinate=component))
+            original = (
+                ground_coordinate
+                if component >= count
+                else mbs.AddMarker(
+                    items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(compiled.coordinates[component]))
+                )
+            )
+            mbs.AddObject(items.CoordinateConstraint(markerNumbers=[original, copy_marker]))
+        connector = mbs.AddObject(
+            items.ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[
+                    mbs.AddMarker(items.MarkerNodePosition(nodeNumber=ground)),
+                    mbs.AddMarker(items.MarkerNodePosition(nodeNumber=copy)),
+                ],
+                activeConnector=False,
+            )
+        )
+
+        def spring_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+            # the connector applies minus its spring force to the copy: hand it minus the law
+            forces = list(compiled.law(displacement, velocity, _SYMBOLIC_OPS)) + [0.0] * (3 - count)
+            return [-_SYMBOLIC_OPS.real(force) for force in forces]
+
+        function = CreateSymbolicUserFunction(mbs, spring_force, "springForceUserFunction", connector)
+        mbs.SetObjectParameter(connector, "springForceUserFunction", function)
+        self._symbolic_functions.append(function)
+        return connector, compiled, copy
+
+    def _compile_phase_laws(self, laws: PhaseLaws):
+        """The body's force function summing a phase's pair laws, compiled (no Python called in the phase)."""
+        interface = userFunctionArgsDict["ObjectGenericODE2,forceUserFunction"]
+        record = record_phase_laws(exu.symbolic, _SYMBOLIC_OPS, laws, self.model.size, self.mbs, interface)
+        function = exu.symbolic.UserFunction()
+        function.SetUserFunctionFromDict(self.mbs, record, "forceUserFunction", self._body, "None")
+        self._symbolic_functions.append(function)
+        return function
