@@ -3,8 +3,10 @@
 The baseline ("bare") is the same Exudyn system: the same node, the same mass,
 stiffness and damping matrices, the same C++ items (the guide coordinate on
 its compiled groove motion, the limit-stop connectors of the flanks, the
-compiled cone torque on its constrained copy of the coordinates), the
-same constraint objects, the simulation's solver settings and the same steps
+compiled cone torque on its constrained copy of the coordinates; a motor-driven
+cam's guide tied to the cam angle, whose constraint calls its two small Python
+functions there too, and the motor's torque line, switched on as the only
+compiled force acting in every phase), the same constraint objects, the simulation's solver settings and the same steps
 over the simulated time (a step whose contacts do not settle is halved by
 Exudyn's adaptive step, as the fast path halves it; the fast path adds its
 event-location and ramp-up steps; both counts are printed), run by Exudyn's

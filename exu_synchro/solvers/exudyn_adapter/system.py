@@ -425,8 +425,13 @@ class ExudynSystem(ItemBuilder):
         """Run Exudyn's own ``SolveDynamic`` over ``end_time`` at the step size (benchmark baseline).
 
         A step that fails (Newton, or guide contacts that do not settle) is halved by Exudyn's own adaptive
-        step, as the integrator would halve it. Returns the number of steps taken.
+        step, as the integrator would halve it. No phase is entered: the constraints stay off, and of the compiled
+        forces only those that act in every phase are on (a motor's torque line: without it the cam would not
+        turn). Returns the number of steps taken.
         """
+        for connector, compiled, _ in self._compiled:
+            if set(compiled.phases) >= set(self.model.phases):
+                self.mbs.SetObjectParameter(connector, "activeConnector", True)
         steps = max(1, int(round(end_time / self.settings.step_size)))
         simulation = simulation_settings(self.settings, end_time, steps, bool(self.model.contacts))
         simulation.timeIntegration.adaptiveStep = True
