@@ -167,6 +167,29 @@ def test_stiff_motor_reproduces_the_constant_speed_cam(case_data, run_case):
     assert motor.metrics["motor_work"] == pytest.approx(constant.history.supplied_work["flanks"], rel=1e-3)
 
 
+@pytest.mark.slow
+def test_motor_cam_with_the_constant_speed_groove_meets_radau(case_data, run_case):
+    """The driven guide with the contact-driven step: the constant-speed groove law on the motor cam.
+
+    The groove's velocity steps strike the pin into a rattle while the cam angle, not time, moves
+    the groove; the strikes are stepped at the 0.01 ms contact step. Against RADAU5: the same phases
+    and strikes, times within 1e-4 and the peak pin force within 1e-3 (measured 3.6e-5, 4.3e-5 and
+    2.4e-5), both energy balances below 1e-4 (measured 3.5e-6 and 3.9e-5). Slow: RADAU5 takes about
+    36 s.
+    """
+    data = case_data(MOTOR)
+    data["cam"]["motion_law"] = "constant_speed"
+    data["simulation"]["contact_step_size_ms"] = 0.01
+    exudyn, radau = run_case(data), run_case(data, "radau")
+    assert [p.name for p in exudyn.phases] == [p.name for p in radau.phases]
+    assert len(exudyn.metrics["impacts"]) == len(radau.metrics["impacts"])
+    for key, tolerance in (("shift_time", 1e-4), ("synchronization_time", 1e-4), ("peak_pin_force", 1e-3)):
+        assert exudyn.metrics[key] == pytest.approx(radau.metrics[key], rel=tolerance), key
+    for result in (exudyn, radau):
+        assert result.metrics["energy_balance_error"] < 1e-4
+    assert exudyn.history.stats.contact_step_size == pytest.approx(1e-5)
+
+
 def test_motor_drive_with_the_detailed_synchronizer(case_data, run_case):
     """The cam drive is independent of the synchronizer fidelity: the seed-000 machine with the motor cam.
 
