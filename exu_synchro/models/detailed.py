@@ -29,10 +29,12 @@ against the stand-alone synchronizer:
 Simplifications (besides those of seed 000's machine, listed in
 :mod:`exu_synchro.models.synchronizer`): the fork force that presses the cone
 is the spring-damper force at the pin root, so the pressing force lags the cam
-through the fork compliance exactly as in the simple model; the laws stay a
-Python force callback (the 40-coordinate body cannot take a compiled force
-function, and the gearshift model's compiled forces are time-free, while the
-film viscosity depends on time). The synchronizer's Jacobian block is analytic
+through the fork compliance exactly as in the simple model. With linear flanks
+and impulsive dog teeth the laws are the phases' whole force: pair laws pressed
+by the fork (:meth:`Seed000Synchronizer.phase_laws`), which the Exudyn path
+compiles on a massless copy of the six coordinates they act on
+(docs/gearshift.md); with compliant teeth they stay part of the Python force.
+The synchronizer's Jacobian block is analytic
 (:meth:`~exu_synchro.models.synchronizer_laws.SynchronizerLaws.jacobian`,
 checked against central differences in tests/exu_synchro/models/test_detailed_jacobian.py).
 """
@@ -83,6 +85,8 @@ class Seed000Synchronizer:
         self.laws = SynchronizerLaws(case.synchronizer)
         self.gear_speed = parts.sleeve_speed - parts.speed_difference
         self.direction = 1.0 if parts.sleeve_speed > self.gear_speed else -1.0
+        # built on first use: the model's size is known once the cam drive is added
+        self._phase_laws = None
 
     def relative_angle_coefficients(self):
         """Gear angle relative to the sleeve: ``phi_g - phi_s``."""
@@ -121,8 +125,21 @@ class Seed000Synchronizer:
         return max(self.parts.fork_force(q, v), 0.0)
 
     def compiled_forces(self) -> tuple:
-        """None: the seed-000 laws stay Python."""
+        """None: the seed-000 laws are the phases' own forces (:meth:`phase_laws`)."""
         return ()
+
+    def phase_laws(self, phase: str):
+        """The seed-000 laws of ``phase`` (a force phase) as pair laws on the shift's coordinates, pressed by the fork.
+
+        ``compiled_laws.PhaseLaws``: RADAU5 evaluates them in Python, the Exudyn path compiles one connector per
+        pair law. The same laws as :meth:`force` (tests/exu_synchro/models/test_detailed_compiled.py).
+        """
+        if self._phase_laws is None:
+            parts = self.parts
+            phases = DETAILED_SEQUENCE + ("III",)
+            fork = (parts.root, parts.k_fork, parts.c_fork)
+            self._phase_laws = self.laws.phase_laws(_PROBLEM, phases, parts.xs, parts.size, fork)
+        return self._phase_laws[phase]
 
     def applies_forces(self, phase: str) -> bool:
         """The seed-000 laws (film, splash, sliding, cone) act in every phase."""

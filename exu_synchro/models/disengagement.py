@@ -184,6 +184,10 @@ class BackTaperSleeve:
         """The flank force while pulling out, the detent in neutral unless compiled; nothing while held."""
         return phase == "pulling_out" or self._python_detent(phase)
 
+    def phase_laws(self, phase: str):
+        """None: the pull-out force is a Python force, the detent a compiled force of its own."""
+        return None
+
     def _sleeve_force(self, phase, t, position):
         if phase == "pulling_out":
             return -self.stage.pull_out_force(t)

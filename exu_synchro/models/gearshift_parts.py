@@ -311,7 +311,14 @@ class GearshiftParts:
         when the phase has nothing for Python to add (:meth:`applies_forces`)."""
 
         def force_function(phase):
-            return (lambda t, q, v: self.force(phase, t, q, v, marks)) if self.applies_forces(phase) else None
+            if not self.applies_forces(phase):
+                return None
+            if self.compiled_flanks and not self.compliant_teeth:
+                # the synchronizer's laws are the phase's whole force: pair laws the Exudyn path compiles
+                laws = self.synchronizer.phase_laws(force_phase(phase))
+                if laws is not None:
+                    return laws
+            return lambda t, q, v: self.force(phase, t, q, v, marks)
 
         def jacobian_function(phase):
             return (lambda t, q, v: self.jacobian(phase, t, q, v, marks)) if self.applies_forces(phase) else None

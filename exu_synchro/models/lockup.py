@@ -109,6 +109,10 @@ class LockupSynchronizer:
         """Nothing of its own for Python: the cone is compiled whenever the flanks are."""
         return False
 
+    def phase_laws(self, phase: str):
+        """None: the cone is a compiled force of its own (:meth:`compiled_forces`), no phase force."""
+        return None
+
     def force(self, phase: str, t: float, q, v) -> np.ndarray:
         """Generalized force of the synchronizer: the cone torque on the gear in phase II."""
         total = np.zeros(self.parts.size)

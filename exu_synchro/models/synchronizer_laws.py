@@ -201,14 +201,28 @@ class SynchronizerLaws:
         return self.cone_forces(regime, t, self.gap(q), v[XS] - v[XR], v[PHIS] - v[PHIR], force)
 
     # -- the laws as compiled phase forces ----------------------------------------
-    def phase_laws(self, problem: str, phases) -> dict:
-        """The stand-alone synchronizer's phase forces: name in ``phases`` -> ``compiled_laws.PhaseLaws``.
+    def phase_laws(self, problem: str, phases, offset: int = 0, size: int | None = None, fork=None) -> dict:
+        """The synchronizer's phase forces: name in ``phases`` -> ``compiled_laws.PhaseLaws``.
 
         The same laws as :meth:`force` as pair laws (:mod:`exu_synchro.models.compiled_laws`),
         named as in :meth:`powers`: splash and sliding in every phase, the table
-        force where it acts, the cone in its regime (pressed by the table force).
+        force where it acts, the cone in its regime (pressed by the table force, or
+        with ``fork`` by the fork).
+
+        Parameters
+        ----------
+        problem : str
+        phases : iterable of str
+        offset : int
+            Index of ``x_s`` among the model's coordinates (the five follow in :data:`COORDINATES`' order).
+        size : int, optional
+            Number of the model's coordinates (default: the five).
+        fork : (int, float, float), optional
+            ``(root, k, c)``: the cone is pressed by the fork spring-damper between coordinate ``root`` and
+            ``x_s``, ``max(k (q_root - x_s) + c (q_root' - x_s'), 0)`` (problem ``"fork"``, a gearshift).
         """
         splash = self.splash
+        xs, phis, xr, phir, phig = (offset + index for index in (XS, PHIS, XR, PHIR, PHIG))
 
         def splash_law(t, d, d_dot, ops):
             return tuple(-splash[index] * rate for index, rate in zip((PHIS, PHIR, PHIG), d_dot))
@@ -223,23 +237,30 @@ class SynchronizerLaws:
 
         def cone_law(regime):
             def law(t, d, d_dot, ops):
-                pressing = self.shift_force(t, ops) if regime != "film" else None
+                pressing = None
+                if regime != "film":
+                    pressing = (
+                        self.shift_force(t, ops)
+                        if fork is None
+                        else ops.maximum(fork[1] * d[2] + fork[2] * d_dot[2], 0.0)
+                    )
                 axial, torque = self.cone_forces(regime, t, self.c0 - d[0], d_dot[0], d_dot[1], pressing, ops)
-                return -axial, -torque
+                return (-axial, -torque) if fork is None else (-axial, -torque, 0.0)
 
-            return PairLaw(((XS, XR), (PHIS, PHIR)), law, "cone")
+            pairs = ((xs, xr), (phis, phir)) + (() if fork is None else ((fork[0], xs),))
+            return PairLaw(pairs, law, "cone")
 
         always = (
-            PairLaw(((PHIS, None), (PHIR, None), (PHIG, None)), splash_law, "splash"),
-            PairLaw(((XS, None), (XR, None)), sliding_law, "sliding"),
+            PairLaw(((phis, None), (phir, None), (phig, None)), splash_law, "splash"),
+            PairLaw(((xs, None), (xr, None)), sliding_law, "sliding"),
         )
-        shift = PairLaw(((XS, None),), shift_law, "shift_force")
+        shift = PairLaw(((xs, None),), shift_law, "shift_force")
         cones = {regime: cone_law(regime) for regime in ("film", "mixed", "dry")}
         laws = {}
         for phase in phases:
             regime = self.regime(phase, problem)
             laws[phase] = PhaseLaws(
-                len(COORDINATES),
+                len(COORDINATES) if size is None else size,
                 always
                 + ((shift,) if shift_force_applied(phase, problem) else ())
                 + ((cones[regime],) if regime else ()),

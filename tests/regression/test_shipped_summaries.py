@@ -33,7 +33,11 @@ the limit stops with the cam angle as the guide's driver (issue 11): Exudyn move
 I ends at 51.56334 instead of 51.56264 ms, RADAU5 51.56334; cam speed at ring contact 18.44046
 instead of 18.44029 rad/s, RADAU5 18.44046; shift time +1e-6 relative, peak pin force +2e-6), RADAU5
 moved by 5e-8 to 4e-7 (the flank damper is no longer cut off at zero; 7 % more steps); every other
-case agreed to 1e-9. The cases
+case agreed to 1e-9. The detailed 2->3 shift on Exudyn was re-taken when its seed-000 laws went
+compiled onto a copy of their six coordinates (issue 11): its times and forces moved by 1e-10 to
+2e-10, the pin force sampled at ring contact by 4e-6 and the energy balance residual by 3e-6 of
+itself (another Newton path: the copy's constraints); RADAU5 and every other case agreed to 1e-9.
+The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
 recordings agreed bitwise), another CPU may still round differently, and that

@@ -5,18 +5,22 @@
 - one ``NodeGenericODE2`` holding all generalized coordinates and one ``ObjectGenericODE2`` with the constant mass,
   stiffness and damping matrices; its ``forceUserFunction`` is, per phase, none, the phase's
   :class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled to an Exudyn symbolic expression (models of up to
-  six coordinates: longer symbolic vectors abort Exudyn) or a Python callback of the phase's ``force``,
+  six coordinates: longer symbolic vectors abort Exudyn) or a Python callback of the phase's ``force``; a longer
+  model whose PhaseLaws act on six coordinates or fewer gets them compiled on a massless copy of those coordinates
+  (a ``NodeGenericODE2`` tied to them by ``CoordinateConstraint`` objects),
 - one ``CoordinateVectorConstraint`` per constraint of the catalogue, switched with ``activeConnector`` and driven
   through its ``offset``,
 - per :class:`~exu_synchro.models.phases.GuideContacts`: a guide coordinate (its own node) held on the guide motion
-  by a ``CoordinateConstraint`` whose offset is the motion compiled to a symbolic expression, and one
+  by a ``CoordinateConstraint`` whose offset is the motion compiled to a symbolic expression (a guide moved by a
+  driver coordinate: on a massless link node, tied to the driver by ``s = h(x)``, a nonlinear
+  ``ObjectConnectorCoordinateVector`` whose law and Jacobian are small Python functions), and one
   ``CoordinateSpringDamperExt`` with limit stops at ``-/+ backlash/2`` per contact (its data node holds the contact
   state, which Exudyn updates after each Newton solve and iterates on when it changed),
 - per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its coordinates (a ``NodePoint`` tied
   to them by ``CoordinateConstraint`` objects) and a ``CartesianSpringDamper`` on the copy whose spring force is the
   compiled law, active in the force's phases (a law on the 40-coordinate body could not be compiled).
 
-Compiled items call no Python per step. Exudyn's notes printed on import are kept out of the user's output (a
+Compiled items call no Python per step (the driven guide's constraint functions excepted). Exudyn's notes printed on import are kept out of the user's output (a
 setting that changes a run is passed on as a warning), and no window is ever opened. Exudyn's ``SolveDynamic``
 cannot stop at an event, so the adapter exposes single steps of its generalized-alpha solver
 (``MainSolverImplicitSecondOrder``) plus save/restore of the full state; the event location lives in

@@ -15,7 +15,7 @@ import warnings
 
 import numpy as np
 
-from ...models.compiled_laws import PhaseLaws
+from ...models.compiled_laws import PairLaw, PhaseLaws
 from ..settings import SolverSettings
 from ..symbolic_laws import record_phase_laws, symbolic_operations
 
@@ -236,11 +236,53 @@ class ItemBuilder:
         self._symbolic_functions.append(function)
         return connector, compiled, copy
 
-    def _compile_phase_laws(self, laws: PhaseLaws):
-        """The body's force function summing a phase's pair laws, compiled (no Python called in the phase)."""
+    def _compile_phase_laws(self, laws: PhaseLaws, coordinates=None):
+        """The force object's force function summing a phase's pair laws, compiled (no Python called in the phase).
+
+        ``coordinates``: the body coordinates of the law copy, in its order (``None``: the laws act on the body).
+        """
+        size = self.model.size
+        if coordinates is not None:
+            local = {index: position for position, index in enumerate(coordinates)}
+            size = len(coordinates)
+            laws = PhaseLaws(
+                size,
+                [
+                    PairLaw(tuple((local[i], None if j is None else local[j]) for i, j in law.pairs), law.law, law.name)
+                    for law in laws.pair_laws
+                ],
+            )
         interface = userFunctionArgsDict["ObjectGenericODE2,forceUserFunction"]
-        record = record_phase_laws(exu.symbolic, _SYMBOLIC_OPS, laws, self.model.size, self.mbs, interface)
+        record = record_phase_laws(exu.symbolic, _SYMBOLIC_OPS, laws, size, self.mbs, interface)
         function = exu.symbolic.UserFunction()
-        function.SetUserFunctionFromDict(self.mbs, record, "forceUserFunction", self._body, "None")
+        function.SetUserFunctionFromDict(self.mbs, record, "forceUserFunction", self._force_object, "None")
         self._symbolic_functions.append(function)
         return function
+
+    def _add_law_copy(self, coordinates, ground_coordinate):
+        """A massless copy of the body ``coordinates`` (up to six) that takes a long model's compiled phase laws.
+
+        Exudyn's symbolic vectors abort beyond six entries, so the laws cannot be the 40-coordinate body's own
+        force function; on a copy tied to the coordinates by one ``CoordinateConstraint`` each, they act on the
+        body through the constraints. Returns the copy's object and node.
+        """
+        mbs, count = self.mbs, len(coordinates)
+        node = mbs.AddNode(
+            items.NodeGenericODE2(
+                numberOfODE2Coordinates=count,
+                referenceCoordinates=[0.0] * count,
+                initialCoordinates=list(self.model.initial_positions[list(coordinates)]),
+                initialCoordinates_t=list(self.model.initial_velocities[list(coordinates)]),
+            )
+        )
+        copy = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=[node], massMatrix=np.zeros((count, count))))
+        for position, index in enumerate(coordinates):
+            mbs.AddObject(
+                items.CoordinateConstraint(
+                    markerNumbers=[
+                        mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(index))),
+                        mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=position)),
+                    ]
+                )
+            )
+        return copy, node

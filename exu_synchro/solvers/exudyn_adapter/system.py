@@ -22,6 +22,14 @@ from .items import COMPILED_BODY_SIZE, ItemBuilder, exu, items, simulation_setti
 __all__ = ["ExudynSystem", "SolverSettings"]
 
 
+def _law_coordinates(model, phases) -> list:
+    """The coordinates the pair laws of the ``phases``' PhaseLaws act on, in ascending order."""
+    return sorted(
+        {index for name in phases for law in model.phases[name].force.pair_laws for pair in law.pairs for index in pair}
+        - {None}
+    )
+
+
 class _Snapshot(NamedTuple):
     """A saved solver state: Exudyn's system state, the accelerations, the time, whether the next step restarts."""
 
@@ -99,12 +107,23 @@ class ExudynSystem(ItemBuilder):
         self._compiled = [
             self._add_compiled_force(compiled, ground, ground_coordinate) for compiled in model.compiled_forces
         ]
-        #: phase -> its PhaseLaws compiled into the body's force function (models of up to six coordinates)
-        self._compiled_phase_forces = {
-            name: self._compile_phase_laws(phase.force)
-            for name, phase in model.phases.items()
-            if isinstance(phase.force, PhaseLaws) and n <= COMPILED_BODY_SIZE
-        }
+        with_phase_laws = [name for name, phase in model.phases.items() if isinstance(phase.force, PhaseLaws)]
+        #: the object whose force function carries the compiled phase laws: the body, or (a longer model) a massless
+        #: copy of the coordinates the laws act on
+        self._force_object = self._body
+        #: the body coordinates of that copy and its ODE2 indices (``None``: the laws act on the body itself)
+        self._law_copy = None
+        laws_on = _law_coordinates(model, with_phase_laws)
+        if n > COMPILED_BODY_SIZE and with_phase_laws and len(laws_on) <= COMPILED_BODY_SIZE:
+            self._force_object, law_copy_node = self._add_law_copy(laws_on, ground_coordinate)
+            self._law_copy = (laws_on, law_copy_node)
+        #: phase -> its PhaseLaws compiled into the force object's force function (laws on up to six coordinates)
+        self._compiled_phase_forces = {}
+        if n <= COMPILED_BODY_SIZE or self._law_copy is not None:
+            coordinates = None if self._law_copy is None else laws_on
+            self._compiled_phase_forces = {
+                name: self._compile_phase_laws(model.phases[name].force, coordinates) for name in with_phase_laws
+            }
         mbs.Assemble()
         self._ae_index = {name: mbs.systemData.GetObjectLTGAE(obj)[0] for name, obj in self._constraint_objects.items()}
         #: (ODE2 index of the guide coordinate, guide motion, whether time moves it) per realised GuideContacts
@@ -120,6 +139,9 @@ class ExudynSystem(ItemBuilder):
             (connector, compiled, mbs.systemData.GetNodeLTGODE2(copy)[: len(compiled.coordinates)])
             for connector, compiled, copy in self._compiled
         ]
+        if self._law_copy is not None:
+            coordinates, node = self._law_copy
+            self._law_copy = (list(coordinates), list(mbs.systemData.GetNodeLTGODE2(node)))
         simulation = simulation_settings(settings, end_time=0.0, steps=1, guide_contacts=bool(model.contacts))
         self._simulation = simulation
         self._solver = exu.MainSolverImplicitSecondOrder()
@@ -144,9 +166,18 @@ class ExudynSystem(ItemBuilder):
 
     def _jacobian_callback(self, mbs, t, item_number, q, q_t, factor_q, factor_v):
         # the derivative of the left-hand side (-Q) scaled by the two factors; Exudyn adds K and D itself
-        n = self.model.size
-        d_q, d_v = self.model.phases[self.phase].jacobian(t, np.fromiter(q, float, n), np.fromiter(q_t, float, n))
-        return -(factor_q * d_q + factor_v * d_v)
+        n, jacobian = self.model.size, self.model.phases[self.phase].jacobian
+        if self._law_copy is None or self.phase not in self._compiled_phase_forces:
+            d_q, d_v = jacobian(t, np.fromiter(q, float, n), np.fromiter(q_t, float, n))
+            return -(factor_q * d_q + factor_v * d_v)
+        # the law copy's block of the model's Jacobian, at the copy's coordinates in the present iterate
+        coordinates = self._law_copy[0]
+        data = self.mbs.systemData
+        positions, velocities = data.GetODE2Coordinates()[:n], data.GetODE2Coordinates_t()[:n]
+        positions[coordinates], velocities[coordinates] = list(q), list(q_t)
+        d_q, d_v = jacobian(t, positions, velocities)
+        block = np.ix_(coordinates, coordinates)
+        return -(factor_q * d_q[block] + factor_v * d_v[block])
 
     def _attach_callbacks(self, phase: str):
         """Attach the Python force (and Jacobian) callback only while ``phase`` has applied forces."""
@@ -161,8 +192,13 @@ class ExudynSystem(ItemBuilder):
             wanted = (self._force_callback, jacobian)
         self._phase_force = current.force
         if any(new is not old for new, old in zip(wanted, self._callbacks)):
-            self.mbs.SetObjectParameter(self._body, "forceUserFunction", wanted[0])
-            self.mbs.SetObjectParameter(self._body, "jacobianUserFunction", wanted[1])
+            # a Python force always acts on the body; compiled laws on the force object
+            on_copy = phase in self._compiled_phase_forces and self._law_copy is not None
+            objects = ((self._body, not on_copy),) + (((self._force_object, on_copy),) if self._law_copy else ())
+            for item, acting in objects:
+                force, jacobian = wanted if acting else (0, 0)
+                self.mbs.SetObjectParameter(item, "forceUserFunction", force)
+                self.mbs.SetObjectParameter(item, "jacobianUserFunction", jacobian)
             self._callbacks = wanted
 
     # ------------------------------------------------------------ constraints
@@ -234,6 +270,9 @@ class ExudynSystem(ItemBuilder):
         forces = residual[: self.model.size]
         for _, compiled, indices in self._compiled:
             forces[list(compiled.coordinates)] += residual[indices]
+        if self._law_copy is not None:
+            coordinates, indices = self._law_copy
+            forces[coordinates] += residual[indices]
         return forces
 
     def guide_positions(self, t: float) -> list:
@@ -336,6 +375,9 @@ class ExudynSystem(ItemBuilder):
         """The copies of compiled forces move with their coordinates: copy theirs in ``full`` (all ODE2 entries)."""
         for _, compiled, indices in self._compiled:
             full[indices] = full[list(compiled.coordinates)]
+        if self._law_copy is not None:
+            coordinates, indices = self._law_copy
+            full[indices] = full[coordinates]
 
     def _move_driven(self, full: np.ndarray, second_derivative: bool = False):
         """A driven guide and its driver's copy follow the driver: write their rates (or accelerations) in ``full``.
