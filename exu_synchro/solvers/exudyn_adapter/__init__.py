@@ -20,9 +20,10 @@
   to them by ``CoordinateConstraint`` objects) and a ``CartesianSpringDamper`` on the copy whose spring force is the
   compiled law, active in the force's phases (a law on the 40-coordinate body could not be compiled).
 
-Compiled items call no Python per step (the driven guide's constraint functions excepted). Exudyn's notes printed on import are kept out of the user's output (a
-setting that changes a run is passed on as a warning), and no window is ever opened. Exudyn's ``SolveDynamic``
-cannot stop at an event, so the adapter exposes single steps of its generalized-alpha solver
+Compiled items call no Python per step (the driven guide's constraint functions excepted). Exudyn's notes printed
+on import are kept out of the user's output (a setting that changes a run is passed on as a warning), and no window
+is ever opened. Exudyn's ``SolveDynamic`` cannot stop at an event, so the adapter exposes single steps of its
+generalized-alpha solver
 (``MainSolverImplicitSecondOrder``) plus save/restore of the full state; the event location lives in
 :mod:`exu_synchro.solvers.exudyn_loop`.
 
