@@ -13,7 +13,8 @@ constraint forces (positive ``lambda_i`` pushes the coordinates along ``+g_i``).
 
 ``Q_guide`` comes from :class:`GuideContacts`: coordinates running between the
 two flanks of a guide whose centre follows a prescribed motion (a cam
-groove). They are declared as data with one fixed law, so that an integrator
+groove), or a coordinate of the model (a cam turned by a motor, which then
+takes the flanks' reaction). They are declared as data with one fixed law, so that an integrator
 can realise them with a compiled element (the Exudyn adapter: limit-stop
 connectors to a guide coordinate whose motion is a compiled expression; no
 Python call per step) while another evaluates the same law in Python
