@@ -21,44 +21,14 @@ same laws as a Python force callback).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 import numpy as np
 
+from ..physics.operations import ARRAY_OPS, SCALAR_OPS
+
 __all__ = ["SCALAR_OPS", "ARRAY_OPS", "PairLaw", "PhaseLaws"]
-
-
-def _scalar_sign(value):
-    return math.copysign(1.0, value) if value != 0.0 else 0.0
-
-
-#: the operations of a law on floats; ``compiled`` tells a law it is evaluated here, not built for compiling
-SCALAR_OPS = SimpleNamespace(
-    compiled=False,
-    exp=math.exp,
-    log=math.log,
-    tanh=math.tanh,
-    abs=abs,
-    sign=_scalar_sign,
-    where=lambda condition, if_true, if_false: if_true if condition else if_false,
-    minimum=min,
-    maximum=max,
-)
-#: ... and on arrays of samples
-ARRAY_OPS = SimpleNamespace(
-    compiled=False,
-    exp=np.exp,
-    log=np.log,
-    tanh=np.tanh,
-    abs=np.abs,
-    sign=np.sign,
-    where=np.where,
-    minimum=np.minimum,
-    maximum=np.maximum,
-)
 
 
 @dataclass(frozen=True)

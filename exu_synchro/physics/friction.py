@@ -13,9 +13,10 @@ so the clearances are read as film thicknesses.
 from __future__ import annotations
 
 import math
-from types import SimpleNamespace
 
 import numpy as np
+
+from .operations import ARRAY_OPS, SCALAR_OPS
 
 __all__ = [
     "kinematic_viscosity_walther",
@@ -80,14 +81,6 @@ def viscous_drag_torque(dynamic_viscosity, mean_radius, contact_length, film_thi
     return 4.0 * np.pi * dynamic_viscosity * mean_radius**3 * (contact_length / film_thickness) * slip_speed
 
 
-#: the operations of :func:`regularized_coulomb` on a float (the hot path inside Exudyn's Newton iteration)
-_SCALAR_OPS = SimpleNamespace(
-    exp=math.exp, abs=abs, sign=lambda value: math.copysign(1.0, value) if value != 0.0 else 0.0
-)
-#: ... and on arrays
-_ARRAY_OPS = SimpleNamespace(exp=np.exp, abs=np.abs, sign=np.sign)
-
-
 def regularized_coulomb(friction_coefficient, slip_speed, regularization_speed, ops=None):
     """Friction coefficient with the sign of the slip (seed 003 eq. 21).
 
@@ -99,7 +92,7 @@ def regularized_coulomb(friction_coefficient, slip_speed, regularization_speed, 
     (compiled expressions); by default floats and arrays are evaluated.
     """
     if ops is None:
-        ops = _SCALAR_OPS if isinstance(slip_speed, float) else _ARRAY_OPS
+        ops = SCALAR_OPS if isinstance(slip_speed, float) else ARRAY_OPS
     if regularization_speed <= 0.0:
         return friction_coefficient * ops.sign(slip_speed)
     return friction_coefficient * (1.0 - ops.exp(-ops.abs(slip_speed) / regularization_speed)) * ops.sign(slip_speed)
