@@ -131,8 +131,9 @@ class Seed000Synchronizer:
     def phase_laws(self, phase: str):
         """The seed-000 laws of ``phase`` (a force phase) as pair laws on the shift's coordinates, pressed by the fork.
 
-        ``compiled_laws.PhaseLaws``: RADAU5 evaluates them in Python, the Exudyn path compiles one connector per
-        pair law. The same laws as :meth:`force` (tests/exu_synchro/models/test_detailed_compiled.py).
+        ``compiled_laws.PhaseLaws``: RADAU5 evaluates them in Python, the Exudyn path compiles them as the force
+        function of a massless copy of the six coordinates they act on. The same laws as :meth:`force`
+        (tests/exu_synchro/models/test_detailed_compiled.py).
         """
         if self._phase_laws is None:
             parts = self.parts
