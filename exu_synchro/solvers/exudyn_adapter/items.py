@@ -77,7 +77,8 @@ class ItemBuilder:
     """Adds the items of a model's guides, compiled forces and compiled phase laws to ``self.mbs``.
 
     Mixed into :class:`~exu_synchro.solvers.exudyn_adapter.system.ExudynSystem`, whose constructor sets what these
-    methods read (``mbs``, ``model``, the body node ``_node`` and body ``_body``) and the lists they fill.
+    methods read (``mbs``, ``model``, the body node ``_node``, the force object ``_force_object``) and the lists they
+    fill (``guides``, ``_copies``, ``_driven_links``, ``_symbolic_functions``, ``_guide_functions``).
     """
 
     def _add_guide(self, contacts, ground_coordinate, ground_coordinates):
@@ -166,9 +167,7 @@ class ItemBuilder:
             )
         )
         mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=[link], massMatrix=np.zeros((2, 2))))
-        driver_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(driver)))
-        copy_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=link, coordinate=0))
-        mbs.AddObject(items.CoordinateConstraint(markerNumbers=[driver_marker, copy_marker]))
+        self._tie_to_body(driver, link, 0)
 
         def guide_law(mbs, t, itemNumber, q, q_t, velocityLevel):
             return [q[1] - motion(q[0])[0]]
@@ -207,15 +206,12 @@ class ItemBuilder:
         # no mass of its own: the constraints make the copy move with the coordinates
         mbs.AddObject(items.MassPoint(nodeNumber=copy, mass=0.0))
         for component in range(3):
-            copy_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=copy, coordinate=component))
-            original = (
-                ground_coordinate
-                if component >= count
-                else mbs.AddMarker(
-                    items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(compiled.coordinates[component]))
-                )
-            )
-            mbs.AddObject(items.CoordinateConstraint(markerNumbers=[original, copy_marker]))
+            if component < count:
+                self._tie_to_body(compiled.coordinates[component], copy, component)
+            else:
+                copy_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=copy, coordinate=component))
+                mbs.AddObject(items.CoordinateConstraint(markerNumbers=[ground_coordinate, copy_marker]))
+        self._copies.append((compiled.coordinates, copy))
         connector = mbs.AddObject(
             items.ObjectConnectorCartesianSpringDamper(
                 markerNumbers=[
@@ -234,7 +230,7 @@ class ItemBuilder:
         function = CreateSymbolicUserFunction(mbs, spring_force, "springForceUserFunction", connector)
         mbs.SetObjectParameter(connector, "springForceUserFunction", function)
         self._symbolic_functions.append(function)
-        return connector, compiled, copy
+        return connector, compiled
 
     def _compile_phase_laws(self, laws: PhaseLaws, coordinates=None):
         """The force object's force function summing a phase's pair laws, compiled (no Python called in the phase).
@@ -259,12 +255,12 @@ class ItemBuilder:
         self._symbolic_functions.append(function)
         return function
 
-    def _add_law_copy(self, coordinates, ground_coordinate):
+    def _add_law_copy(self, coordinates):
         """A massless copy of the body ``coordinates`` (up to six) that takes a long model's compiled phase laws.
 
         Exudyn's symbolic vectors abort beyond six entries, so the laws cannot be the 40-coordinate body's own
         force function; on a copy tied to the coordinates by one ``CoordinateConstraint`` each, they act on the
-        body through the constraints. Returns the copy's object and node.
+        body through the constraints. Returns the copy's object.
         """
         mbs, count = self.mbs, len(coordinates)
         node = mbs.AddNode(
@@ -277,12 +273,13 @@ class ItemBuilder:
         )
         copy = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=[node], massMatrix=np.zeros((count, count))))
         for position, index in enumerate(coordinates):
-            mbs.AddObject(
-                items.CoordinateConstraint(
-                    markerNumbers=[
-                        mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(index))),
-                        mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=position)),
-                    ]
-                )
-            )
-        return copy, node
+            self._tie_to_body(index, node, position)
+        self._copies.append((coordinates, node))
+        return copy
+
+    def _tie_to_body(self, index, node, coordinate):
+        """A ``CoordinateConstraint`` that makes ``coordinate`` of a copy ``node`` follow body coordinate ``index``."""
+        mbs = self.mbs
+        body_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(index)))
+        copy_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+        mbs.AddObject(items.CoordinateConstraint(markerNumbers=[body_marker, copy_marker]))

@@ -103,26 +103,25 @@ class ExudynSystem(ItemBuilder):
         self._driven_links = []
         for contacts in model.contacts:
             self._add_guide(contacts, ground_coordinate, ground_marker)
-        #: (CoordinateSpringDamper object, its force, ODE2 indices of the copy) per CompiledForce
+        #: (body coordinates, node) of every massless copy of coordinates; the copy's ODE2 indices once assembled
+        self._copies = []
+        #: (CartesianSpringDamper object, its force) per CompiledForce
         self._compiled = [
             self._add_compiled_force(compiled, ground, ground_coordinate) for compiled in model.compiled_forces
         ]
         with_phase_laws = [name for name, phase in model.phases.items() if isinstance(phase.force, PhaseLaws)]
         #: the object whose force function carries the compiled phase laws: the body, or (a longer model) a massless
-        #: copy of the coordinates the laws act on
-        self._force_object = self._body
-        #: the body coordinates of that copy and its ODE2 indices (``None``: the laws act on the body itself)
-        self._law_copy = None
+        #: copy of the coordinates the laws act on, whose body coordinates are then ``_law_coordinates``
+        self._force_object, self._law_coordinates = self._body, None
         laws_on = _law_coordinates(model, with_phase_laws)
         if n > COMPILED_BODY_SIZE and with_phase_laws and len(laws_on) <= COMPILED_BODY_SIZE:
-            self._force_object, law_copy_node = self._add_law_copy(laws_on, ground_coordinate)
-            self._law_copy = (laws_on, law_copy_node)
+            self._force_object, self._law_coordinates = self._add_law_copy(laws_on), laws_on
         #: phase -> its PhaseLaws compiled into the force object's force function (laws on up to six coordinates)
         self._compiled_phase_forces = {}
-        if n <= COMPILED_BODY_SIZE or self._law_copy is not None:
-            coordinates = None if self._law_copy is None else laws_on
+        if n <= COMPILED_BODY_SIZE or self._law_coordinates is not None:
             self._compiled_phase_forces = {
-                name: self._compile_phase_laws(model.phases[name].force, coordinates) for name in with_phase_laws
+                name: self._compile_phase_laws(model.phases[name].force, self._law_coordinates)
+                for name in with_phase_laws
             }
         mbs.Assemble()
         self._ae_index = {name: mbs.systemData.GetObjectLTGAE(obj)[0] for name, obj in self._constraint_objects.items()}
@@ -135,13 +134,10 @@ class ExudynSystem(ItemBuilder):
         self._driven = [
             (*mbs.systemData.GetNodeLTGODE2(link)[:2], driver, motion) for link, driver, motion in self._driven_links
         ]
-        self._compiled = [
-            (connector, compiled, mbs.systemData.GetNodeLTGODE2(copy)[: len(compiled.coordinates)])
-            for connector, compiled, copy in self._compiled
+        self._copies = [
+            (list(coordinates), list(mbs.systemData.GetNodeLTGODE2(node)[: len(coordinates)]))
+            for coordinates, node in self._copies
         ]
-        if self._law_copy is not None:
-            coordinates, node = self._law_copy
-            self._law_copy = (list(coordinates), list(mbs.systemData.GetNodeLTGODE2(node)))
         simulation = simulation_settings(settings, end_time=0.0, steps=1, guide_contacts=bool(model.contacts))
         self._simulation = simulation
         self._solver = exu.MainSolverImplicitSecondOrder()
@@ -167,11 +163,11 @@ class ExudynSystem(ItemBuilder):
     def _jacobian_callback(self, mbs, t, item_number, q, q_t, factor_q, factor_v):
         # the derivative of the left-hand side (-Q) scaled by the two factors; Exudyn adds K and D itself
         n, jacobian = self.model.size, self.model.phases[self.phase].jacobian
-        if self._law_copy is None or self.phase not in self._compiled_phase_forces:
+        coordinates = self._law_coordinates
+        if coordinates is None or self.phase not in self._compiled_phase_forces:
             d_q, d_v = jacobian(t, np.fromiter(q, float, n), np.fromiter(q_t, float, n))
             return -(factor_q * d_q + factor_v * d_v)
         # the law copy's block of the model's Jacobian, at the copy's coordinates in the present iterate
-        coordinates = self._law_copy[0]
         data = self.mbs.systemData
         positions, velocities = data.GetODE2Coordinates()[:n], data.GetODE2Coordinates_t()[:n]
         positions[coordinates], velocities[coordinates] = list(q), list(q_t)
@@ -192,11 +188,11 @@ class ExudynSystem(ItemBuilder):
             wanted = (self._force_callback, jacobian)
         self._phase_force = current.force
         if any(new is not old for new, old in zip(wanted, self._callbacks)):
-            # a Python force always acts on the body; compiled laws on the force object
-            on_copy = phase in self._compiled_phase_forces and self._law_copy is not None
-            objects = ((self._body, not on_copy),) + (((self._force_object, on_copy),) if self._law_copy else ())
-            for item, acting in objects:
-                force, jacobian = wanted if acting else (0, 0)
+            # a Python force always acts on the body, compiled laws on the force object (the body or the law copy)
+            carrier = self._force_object if phase in self._compiled_phase_forces else self._body
+            objects = (self._body,) if self._force_object is self._body else (self._body, self._force_object)
+            for item in objects:
+                force, jacobian = wanted if item is carrier else (0, 0)
                 self.mbs.SetObjectParameter(item, "forceUserFunction", force)
                 self.mbs.SetObjectParameter(item, "jacobianUserFunction", jacobian)
             self._callbacks = wanted
@@ -215,7 +211,7 @@ class ExudynSystem(ItemBuilder):
             self.mbs.SetObjectParameter(obj, "activeConnector", is_wanted)
         self.phase = phase
         self._attach_callbacks(phase)
-        for connector, compiled, _ in self._compiled:
+        for connector, compiled in self._compiled:
             self.mbs.SetObjectParameter(connector, "activeConnector", phase in compiled.phases)
         # only a moving target needs its offset written before every step
         constraints = self.model.constraints
@@ -264,14 +260,11 @@ class ExudynSystem(ItemBuilder):
 
     def generalized_forces(self) -> np.ndarray:
         """``Q - K q - D q'`` as Exudyn computes it now, for the model's coordinates (the phase's force function, the
-        guide contacts and the compiled forces, read from their copies): to compare with ``applied_force``."""
+        guide contacts and the compiled forces and laws, read from their copies): to compare with ``applied_force``."""
         self._solver.ComputeODE2RHS(self.mbs)
         residual = np.array(self._solver.GetSystemResidual())
         forces = residual[: self.model.size]
-        for _, compiled, indices in self._compiled:
-            forces[list(compiled.coordinates)] += residual[indices]
-        if self._law_copy is not None:
-            coordinates, indices = self._law_copy
+        for coordinates, indices in self._copies:
             forces[coordinates] += residual[indices]
         return forces
 
@@ -372,11 +365,8 @@ class ExudynSystem(ItemBuilder):
         return True
 
     def _move_copies(self, full: np.ndarray):
-        """The copies of compiled forces move with their coordinates: copy theirs in ``full`` (all ODE2 entries)."""
-        for _, compiled, indices in self._compiled:
-            full[indices] = full[list(compiled.coordinates)]
-        if self._law_copy is not None:
-            coordinates, indices = self._law_copy
+        """The copies of coordinates move with them: copy theirs in ``full`` (all ODE2 entries)."""
+        for coordinates, indices in self._copies:
             full[indices] = full[coordinates]
 
     def _move_driven(self, full: np.ndarray, second_derivative: bool = False):
@@ -471,7 +461,7 @@ class ExudynSystem(ItemBuilder):
         forces only those that act in every phase are on (a motor's torque line: without it the cam would not
         turn). Returns the number of steps taken.
         """
-        for connector, compiled, _ in self._compiled:
+        for connector, compiled in self._compiled:
             if set(compiled.phases) >= set(self.model.phases):
                 self.mbs.SetObjectParameter(connector, "activeConnector", True)
         steps = max(1, int(round(end_time / self.settings.step_size)))
