@@ -14,6 +14,7 @@ Paffoni's film thickness is the axial clearance, as the seed applies it
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -127,17 +128,26 @@ class SynchronizerLaws:
         times, values = self.force_times, self.force_values
         if not times:
             raise ValueError("this synchronizer has no shift-force table (it is pressed by the fork)")
-        if ops is SCALAR_OPS and t == self._last_shift_force[0]:
-            return self._last_shift_force[1]
+        if ops is SCALAR_OPS:
+            if t == self._last_shift_force[0]:
+                return self._last_shift_force[1]
+            # the segment the chain below selects, found by bisection: the same float, in a fifth of the time
+            index = bisect.bisect_right(times, t)
+            if index == 0:
+                force = values[0]
+            elif index == len(times):
+                force = values[-1]
+            else:
+                fraction = (t - times[index - 1]) / (times[index] - times[index - 1])
+                force = values[index - 1] + fraction * (values[index] - values[index - 1])
+            self._last_shift_force = (t, force)
+            return force
         force = values[-1]
         for index in range(len(times) - 1, 0, -1):
             fraction = (t - times[index - 1]) / (times[index] - times[index - 1])
             segment = values[index - 1] + fraction * (values[index] - values[index - 1])
             force = ops.where(t < times[index], segment, force)
-        force = ops.where(t < times[0], values[0], force)
-        if ops is SCALAR_OPS:
-            self._last_shift_force = (t, force)
-        return force
+        return ops.where(t < times[0], values[0], force)
 
     def dynamic_viscosity(self, t, ops=SCALAR_OPS):
         """Oil dynamic viscosity [Pa s] with the temperature rising linearly over the stated time."""

@@ -95,18 +95,10 @@ def integrate_exudyn(
             continue
         switches_here = 0
         events = model.phases[phase].events
-        watch = {
-            "previous": event_values(events, state),
-            "snapshot": system.save(),
-            "t": t,
-            "state": state,
-            "crossing": None,
-            "steps": 0,
-            "resize": False,
-        }
+        watch = _Watch(event_values(events, state), system.save(), t, state)
 
         def observe(t_state, phase=phase, events=events, watch=watch):
-            if t_state == watch["t"]:
+            if t_state == watch.t:
                 return True  # the first call sees the start state
             accepted = _accept_step(system, watch, t_state, phase, events, recorder, stepper)
             if accepted and tick is not None:
@@ -116,34 +108,34 @@ def integrate_exudyn(
         stepper.begin(t)
         if settings.ramp_up_halvings and any(ev.action is not None for ev in events):
             _ramp_up(system, watch, stepper.current, settings.ramp_up_halvings, phase, events, recorder)
-        while watch["crossing"] is None:
-            converged = system.run(watch["t"], model.end_time, observe, stepper.current)
-            if watch["crossing"] is not None:
+        while watch.crossing is None:
+            converged = system.run(watch.t, model.end_time, observe, stepper.current)
+            if watch.crossing is not None:
                 break
-            if watch["resize"]:
+            if watch.resize:
                 # the loop stopped to change the step: Exudyn took one more step, go back to the last accepted state
-                watch["resize"] = False
-                system.restore(watch["snapshot"])
+                watch.resize = False
+                system.restore(watch.snapshot)
                 continue
             if converged:
                 raise SimulationError(
                     phase,
-                    watch["t"],
+                    watch.t,
                     f"no end condition reached before the time limit of "
                     f"{model.end_time * 1e3:.0f} ms (force too small to synchronize, "
                     f"or a blocked mechanism?)",
                 )
             _shorter_step(system, watch, stepper.current, phase, events, recorder)
-        steps += watch["steps"]
-        t = watch["t"]
-        values, crossing_state = watch["crossing"]
+        steps += watch.steps
+        t = watch.t
+        values, crossing_state = watch.crossing
         h_event, state, index, extra_steps = _locate(
             system,
-            watch["snapshot"],
+            watch.snapshot,
             t,
             crossing_state.t - t,
             events,
-            watch["previous"],
+            watch.previous,
             values,
             crossing_state,
             event_time_tolerance,
@@ -175,15 +167,33 @@ def integrate_exudyn(
 MAX_STEP_HALVINGS = 12
 
 
+class _Watch:
+    """The integration of one phase since its last accepted state.
+
+    ``previous`` are the event values, ``snapshot`` the solver state and
+    ``state`` the model state at that time ``t``; ``crossing`` becomes the
+    (values, state) of a step over which an event crossed, ``resize`` asks for
+    the stretch to go on at another step size, ``steps`` counts the steps
+    looked at. A class with slots, not a dict: it is read and written once a
+    step.
+    """
+
+    __slots__ = ("previous", "snapshot", "t", "state", "crossing", "resize", "steps")
+
+    def __init__(self, previous, snapshot, t, state):
+        self.previous, self.snapshot, self.t, self.state = previous, snapshot, t, state
+        self.crossing, self.resize, self.steps = None, False, 0
+
+
 def _trial_step(system, watch, h, phase, events, recorder) -> bool:
     """One step of length ``h`` from the last accepted state; record it or note the crossing.
 
     Returns ``False`` if Newton failed (the system is then in an undefined state).
     """
-    system.restore(watch["snapshot"])
-    if not system.step(watch["t"], h):
+    system.restore(watch.snapshot)
+    if not system.step(watch.t, h):
         return False
-    _accept_step(system, watch, watch["t"] + h, phase, events, recorder)
+    _accept_step(system, watch, watch.t + h, phase, events, recorder)
     return True
 
 
@@ -193,24 +203,23 @@ def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None) 
     Returns ``True`` if the step was accepted (no event crossed and, with a
     ``stepper``, the step kept; :class:`ContactDrivenSteps`), after which it is
     the new start (``watch``'s previous values, snapshot, time and state). A
-    ``False`` with ``watch["resize"]`` set asks for the stretch to go on at
+    ``False`` with ``watch.resize`` set asks for the stretch to go on at
     ``stepper.current`` from the last accepted state.
     """
-    watch["steps"] += 1
+    watch.steps += 1
     snapshot, state = system.save_state(t_state, phase)
     check_finite(state)
     # a steady step in which a contact changed is redone first: an event in it is then located at the fine step
     keep, switch = (True, False) if stepper is None else stepper.judge(t_state, *snapshot.state[:2])
     if not keep:
-        watch["resize"] = True
+        watch.resize = True
         return False
     values = event_values(events, state)
-    if crossed(values, watch["previous"]):
-        watch["crossing"] = (values, state)
+    if crossed(values, watch.previous):
+        watch.crossing = (values, state)
         return False
     recorder.add(state)
-    watch.update(previous=values, snapshot=snapshot, t=t_state, state=state)
-    watch["resize"] = switch
+    watch.previous, watch.snapshot, watch.t, watch.state, watch.resize = values, snapshot, t_state, state, switch
     return not switch
 
 
@@ -227,9 +236,9 @@ def _ramp_up(system, watch, step_size, halvings, phase, events, recorder):
     lengths = [step_size / 2**halvings] + [step_size / 2**k for k in range(halvings, 0, -1)]
     for h in lengths:
         if not _trial_step(system, watch, h, phase, events, recorder):
-            system.restore(watch["snapshot"])
+            system.restore(watch.snapshot)
             return
-        if watch["crossing"] is not None:
+        if watch.crossing is not None:
             return
 
 
@@ -246,13 +255,13 @@ def _shorter_step(system, watch, step_size, phase, events, recorder):
         trial *= 0.5
         if _trial_step(system, watch, trial, phase, events, recorder):
             return
-    state = watch["state"]
+    state = watch.state
     if not np.all(np.isfinite(system.model.applied_force(phase, state.t + trial, state.q, state.v))):
         likely = "the applied forces are not finite there: a law evaluated outside its domain"
     else:
         likely = "a force law discontinuous in the state, or a locked mechanism"
     raise SimulationError(
-        phase, watch["t"], f"Newton iteration did not converge even at a step of {trial:.1e} s ({likely})"
+        phase, watch.t, f"Newton iteration did not converge even at a step of {trial:.1e} s ({likely})"
     )
 
 

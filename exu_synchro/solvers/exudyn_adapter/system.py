@@ -47,7 +47,8 @@ class ExudynSystem(ItemBuilder):
     model : PhaseModel
     settings : SolverSettings
     with_user_function : bool
-        ``False``: no Python force callback (the bare baseline of the benchmarks); compiled items stay.
+        ``False``: no Python callback, neither a force nor a Jacobian (the bare baseline of the benchmarks);
+        compiled items stay, and Exudyn differentiates them itself.
     """
 
     def __init__(self, model, settings: SolverSettings, with_user_function: bool = True):
@@ -55,6 +56,7 @@ class ExudynSystem(ItemBuilder):
         self.settings = settings
         self.phase: str | None = None
         self._active: dict[str, tuple] = {}
+        self._active_ae: list[tuple[str, int]] = []
         self._offsets_written: dict[str, float | None] = {}
         n = model.size
         self._container = exu.SystemContainer()
@@ -179,7 +181,7 @@ class ExudynSystem(ItemBuilder):
         """Attach the Python force (and Jacobian) callback only while ``phase`` has applied forces."""
         current = self.model.phases[phase]
         wanted = (0, 0)
-        jacobian = self._jacobian_callback if current.jacobian is not None else 0
+        jacobian = self._jacobian_callback if current.jacobian is not None and self._with_user_function else 0
         if phase in self._compiled_phase_forces:
             # the model's Jacobian, called only when Newton refreshes it: Exudyn's own differences of the compiled
             # force are not mirror-symmetric (tests/exu_synchro/models/test_mirror_symmetry.py)
@@ -210,6 +212,8 @@ class ExudynSystem(ItemBuilder):
                 self._offsets_written.pop(name, None)
             self.mbs.SetObjectParameter(obj, "activeConnector", is_wanted)
         self.phase = phase
+        #: (name, index among Exudyn's algebraic coordinates) of the active constraints, to read their multipliers
+        self._active_ae = [(name, self._ae_index[name]) for name in self._active]
         self._attach_callbacks(phase)
         for connector, compiled in self._compiled:
             self.mbs.SetObjectParameter(connector, "activeConnector", phase in compiled.phases)
@@ -254,9 +258,7 @@ class ExudynSystem(ItemBuilder):
 
     def _multipliers(self, algebraic) -> dict[str, float]:
         # with row.q + offset = 0 the multiplier is the reaction along +row (tests/.../test_integrators.py)
-        if not self._active:
-            return {}
-        return {name: float(algebraic[self._ae_index[name]]) for name in self._active}
+        return {name: float(algebraic[index]) for name, index in self._active_ae}
 
     def generalized_forces(self) -> np.ndarray:
         """``Q - K q - D q'`` as Exudyn computes it now, for the model's coordinates (the phase's force function, the
@@ -282,9 +284,12 @@ class ExudynSystem(ItemBuilder):
         """Snapshot of the state reached at ``t`` and its model state (one read of Exudyn's state: the observer's)."""
         data, n = self.mbs.systemData, self.model.size
         state = data.GetSystemState()
+        algebraic = state[3]
         return (
             _Snapshot(state, data.GetODE2Coordinates_tt(), t, self._mode == "restart"),
-            StepState(t, state[0][:n], state[1][:n], self._multipliers(state[3]), phase),
+            StepState(
+                t, state[0][:n], state[1][:n], {name: float(algebraic[i]) for name, i in self._active_ae}, phase
+            ),
         )
 
     def restore(self, snapshot: _Snapshot):
@@ -452,6 +457,34 @@ class ExudynSystem(ItemBuilder):
             self._observer = None
         self.mbs.systemData.SetSystemState(self.mbs.systemData.GetSystemState(), exu.ConfigurationType.Initial)
         return bool(converged)
+
+    def solve_phases_bare(self, phases) -> int:
+        """Run ``phases``, ``(name, start, end)`` in turn, each by Exudyn's own loop at the step size (benchmark baseline).
+
+        Every phase gets its items as on the fast path (its constraints, compiled forces and compiled laws, the
+        guide contacts throughout) but no Python callback at all: the phase starts at the given time whatever the
+        state, its constraints start where the coordinates are, moving targets keep the offset of the phase's start,
+        no velocity jump is applied, and a failing step is halved by Exudyn's own adaptive step. The result is the
+        cost of the same items over the same spans, not a simulation. Returns the number of steps taken.
+        """
+        self.mbs.SetPreStepUserFunction(0)
+        integration = self._simulation.timeIntegration
+        integration.adaptiveStep = True
+        steps = 0
+        for name, start, end in phases:
+            count = int(round((end - start) / self.settings.step_size))
+            if count < 1:
+                continue
+            q = self.positions()
+            values = {c: float(np.dot(self.model.constraints[c].row, q)) for c in self.model.phases[name].constraints}
+            self.activate(name, start, values)
+            integration.startTime, integration.endTime, integration.numberOfSteps = start, end, count
+            integration.generalizedAlpha.computeInitialAccelerations = True
+            self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
+            self._solver.SolveSteps(self.mbs, self._simulation)
+            # the step index counts from 1 in every run
+            steps += self._solver.it.currentStepIndex - 1
+        return steps
 
     def solve_steps_bare(self, end_time: float) -> int:
         """Run Exudyn's own ``SolveDynamic`` over ``end_time`` at the step size (benchmark baseline).
