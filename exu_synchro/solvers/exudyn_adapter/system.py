@@ -459,7 +459,7 @@ class ExudynSystem(ItemBuilder):
         return bool(converged)
 
     def solve_phases_bare(self, phases) -> int:
-        """Run ``phases``, ``(name, start, end)`` in turn, each by Exudyn's own loop at the step size (benchmark baseline).
+        """Run ``phases`` (``(name, start, end)`` each) in turn by Exudyn's own loop at the step size (bench baseline).
 
         Every phase gets its items as on the fast path (its constraints, compiled forces and compiled laws, the
         guide contacts throughout) but no Python callback at all: the phase starts at the given time whatever the
