@@ -287,9 +287,7 @@ class ExudynSystem(ItemBuilder):
         algebraic = state[3]
         return (
             _Snapshot(state, data.GetODE2Coordinates_tt(), t, self._mode == "restart"),
-            StepState(
-                t, state[0][:n], state[1][:n], {name: float(algebraic[i]) for name, i in self._active_ae}, phase
-            ),
+            StepState(t, state[0][:n], state[1][:n], {name: float(algebraic[i]) for name, i in self._active_ae}, phase),
         )
 
     def restore(self, snapshot: _Snapshot):
