@@ -19,8 +19,10 @@ III  the sleeve moves on until it reaches the dog teeth' tip plane (the hand-mad
      strikes that follow are what the toolkit adds, so its run is shorter and both are compared per
      simulated second).
 
-It uses the reference's tolerances (rtol 1e-5, atol 1e-9 on positions and
-1e-6 on velocities, at most 1 ms steps) and samples every 0.1 ms, as the
+It uses the reference's tolerances (``reference_tolerances`` of the case:
+since 2026-12-24 rtol 1e-3, atol 1e-7 on positions and 1e-4 on velocities;
+``--tight`` puts it and the reference at the former rtol 1e-5, 1e-9 and 1e-6;
+at most 1 ms steps) and samples every 0.1 ms, as the
 reference does. Its phase times are printed next to the reference's as a
 check that it is the same problem.
 
@@ -59,18 +61,21 @@ from exu_synchro import load_case, simulate
 from exu_synchro.models import build_model
 from exu_synchro.models.gearshift import build_gearshift_model
 from exu_synchro.physics.gearbox import Gearbox
-from exu_synchro.simulation import integrator_options
+from exu_synchro.simulation import GEARSHIFT_REFERENCE_TOLERANCES, integrator_options, reference_tolerances
 from exu_synchro.solvers import integrate
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 HANDMADE_CASE = CASES / "robotized_2to3_cycloidal.toml"
-TOLERANCES = {"rtol": 1e-5, "position_atol": 1e-9, "velocity_atol": 1e-6, "max_step": 1e-3, "sample": 1e-4}
+#: the reference's largest step and output interval [s]
+STEPPING = {"max_step": 1e-3, "sample": 1e-4}
 
 
 class HandmadeShift:
     """The pin, fork, sleeve and gear of a 2->3 shift as one plain scipy Radau model (module docstring)."""
 
-    def __init__(self, case):
+    def __init__(self, case, tolerances: dict):
+        #: rtol, atol on positions and on velocities
+        self.tolerances = tolerances
         pin_case = case.pin
         section = PinSection(
             radius=pin_case.radius,
@@ -207,7 +212,8 @@ class HandmadeShift:
             return y[xs] - (self.free_travel + self.gap_to_teeth)
 
         t, y, ends, samples = 0.0, self.initial.copy(), [], []
-        atol = np.concatenate([np.full(n, TOLERANCES["position_atol"]), np.full(n, TOLERANCES["velocity_atol"])])
+        tolerances = self.tolerances
+        atol = np.concatenate([np.full(n, tolerances["atol"]), np.full(n, tolerances["velocity_atol"])])
         for event, locked in ((reach_ring, False), (synchronized, True), (reach_teeth, False)):
             event.terminal, event.direction = True, 1.0
             self.locked = locked
@@ -216,14 +222,14 @@ class HandmadeShift:
                 (t, 1.0),
                 y,
                 method="Radau",
-                rtol=TOLERANCES["rtol"],
+                rtol=tolerances["rtol"],
                 atol=atol,
-                max_step=TOLERANCES["max_step"],
+                max_step=STEPPING["max_step"],
                 jac=self.jacobian,
                 events=event,
                 dense_output=True,
             )
-            sample_times = np.arange(t, float(solution.t_events[0][0]), TOLERANCES["sample"])
+            sample_times = np.arange(t, float(solution.t_events[0][0]), STEPPING["sample"])
             samples.append(solution.sol(sample_times))
             t, y = float(solution.t_events[0][0]), solution.y_events[0][0].copy()
             if event is reach_ring:
@@ -247,26 +253,39 @@ def main():
     parser.add_argument("--repeat", type=int, default=3, help="rounds of the fast path and the hand-made model")
     parser.add_argument("--cases", default="robotized_*.toml", help="glob of the shipped cases to time")
     parser.add_argument("--cpu", action="store_true", help="time CPU instead of wall time (a shared machine)")
+    parser.add_argument(
+        "--tight",
+        action="store_true",
+        help="hand-made model and reference at the tight tolerances (rtol 1e-5: the defaults before 2026-12-24)",
+    )
     arguments = parser.parse_args()
     clock = time.process_time if arguments.cpu else time.perf_counter
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         handmade_case = load_case(HANDMADE_CASE)
         cases = [load_case(path) for path in sorted(CASES.glob(arguments.cases))]
+    # the hand-made model at the reference's tolerances: the two integrate the same equations with one method
+    tolerances = GEARSHIFT_REFERENCE_TOLERANCES if arguments.tight else reference_tolerances(handmade_case)
+    reference_options = dict(GEARSHIFT_REFERENCE_TOLERANCES) if arguments.tight else {}
+    print(
+        f"tolerances of the hand-made model: rtol {tolerances['rtol']:.0e}, atol {tolerances['atol']:.0e} m and "
+        f"{tolerances['velocity_atol']:.0e} m/s; the reference at "
+        + ("the same" if arguments.tight else "each case's defaults (simulation.reference_tolerances)")
+    )
     with threadpool_limits(limits=1, user_api="blas"):
-        ends, _ = HandmadeShift(handmade_case).run()
-        reference = simulate(handmade_case, "radau")
+        ends, _ = HandmadeShift(handmade_case, tolerances).run()
+        reference = simulate(handmade_case, "radau", **reference_options)
         phases = {record.name: record.end for record in reference.history.phases if record.name in ("I", "II")}
         print(
             f"hand-made model ({handmade_case.name}): ring at {ends[0] * 1e3:.3f} ms (reference "
             f"{phases['I'] * 1e3:.3f}), synchronized at {ends[1] * 1e3:.3f} ms ({phases['II'] * 1e3:.3f}), "
             f"tip plane at {ends[2] * 1e3:.3f} ms; {ends[2] * 1e3:.1f} ms simulated"
         )
-        options = integrator_options(handmade_case, "radau")
+        options = integrator_options(handmade_case, "radau", **reference_options)
         span = integrate(reference_to_first_strike(handmade_case), "radau", **options).time[-1]
         (hand, _), (radau, _) = best_of(
             arguments.repeat,
-            lambda: HandmadeShift(handmade_case).run(),
+            lambda: HandmadeShift(handmade_case, tolerances).run(),
             lambda: integrate(reference_to_first_strike(handmade_case), "radau", **options),
             clock=clock,
         )
@@ -283,15 +302,15 @@ def main():
             simulated = simulate(case).history.time[-1]
             (hand, _), (fast, _), (fast_run, _) = best_of(
                 arguments.repeat,
-                lambda: HandmadeShift(handmade_case).run(),
+                lambda: HandmadeShift(handmade_case, tolerances).run(),
                 lambda case=case: simulate(case),
                 lambda case=case: integrate(build_model(case), "exudyn", **integrator_options(case, "exudyn")),
                 clock=clock,
             )
             (hand_again, _), (radau, _) = best_of(
                 1,
-                lambda: HandmadeShift(handmade_case).run(),
-                lambda case=case: simulate(case, "radau"),
+                lambda: HandmadeShift(handmade_case, tolerances).run(),
+                lambda case=case: simulate(case, "radau", **reference_options),
                 clock=clock,
             )
             hand = min(hand, hand_again) / ends[2]

@@ -1,17 +1,22 @@
-"""Tolerance study of the RADAU5 reference on the gearshift cases: is the default rtol the loosest that is accurate?
+"""Tolerance study of the RADAU5 reference on the gearshift cases: are its default tolerances the loosest accurate?
 
-Each case runs with the default gearshift tolerances of
-``exu_synchro.simulation.integrator_options`` (rtol 1e-5, atol 1e-9 on
-positions, 1e-6 on velocities) scaled together by a factor (as a step halving
-scales them), and against a tight run (factor 0.1). A run is accurate when
-its event times (ring contact, synchronization, end of the shift) are within
-0.5 % and its peak pin force within 2 % of the tight run's, and its energy
-balance closes at the requested tolerances (``simulate`` refines a run whose
-balance stays open, as for a halved step: such a run reports the refined
-run's numbers, so it does not count as accurate at the requested ones). The
-study prints per factor the wall time, the steps, the halvings, the energy
-balance error and the worst deviations, and names the loosest factor accurate
-on every case.
+Each case runs with the tight gearshift tolerances of
+``exu_synchro.simulation.GEARSHIFT_REFERENCE_TOLERANCES`` (rtol 1e-5, atol
+1e-9 on positions, 1e-6 on velocities) scaled together by a factor (as a step
+halving scales them), and against a tight run (factor 0.1). A run is accurate
+when its event times (end of the first phase, synchronization, end of the shift) are
+within 0.5 % and its peak pin force within 2 % of the tight run's (the
+agreement the tests ask of the fast path against the reference), and its
+energy balance closes at the requested tolerances (``simulate`` refines a run
+whose balance stays open, as for a halved step: such a run reports the refined
+run's numbers, so it does not count as accurate at the requested ones). It
+keeps a tenfold margin when its deviations are within a tenth of those: a
+reference that checks the fast path to 0.5 % must itself be well inside it.
+The study prints per factor the wall time, the steps, the halvings, the energy
+balance error, the worst deviations and the summary value that moved most,
+and names the loosest factor accurate on every case, with and without the
+margin, and the factor the case's default tolerances use
+(``exu_synchro.simulation.reference_tolerances``).
 
     OPENBLAS_NUM_THREADS=1 python bench/radau_tolerance.py [--cases NAME ...] [--factors F ...]
 """
@@ -23,12 +28,13 @@ from pathlib import Path
 from typing import NamedTuple
 
 from exu_synchro import load_case, simulate
-from exu_synchro.simulation import integrator_options
+from exu_synchro.simulation import GEARSHIFT_REFERENCE_TOLERANCES, reference_tolerances
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 DEFAULT_CASES = ("robotized_2to3_cycloidal", "robotized_1to2_cycloidal", "robotized_3to4_cycloidal")
 TIGHT_FACTOR = 1e-1
 TIME_TOLERANCE, FORCE_TOLERANCE = 5e-3, 2e-2
+MARGIN = 10.0
 
 
 #: summary values that are not results of the motion (or that the table shows in columns of their own)
@@ -48,20 +54,20 @@ class Run(NamedTuple):
 
 
 def run(case, factor: float) -> Run:
-    """RADAU5 on ``case`` at the default tolerances times ``factor``."""
-    defaults = integrator_options(case, "radau")
-    options = {name: defaults[name] * factor for name in ("rtol", "atol", "velocity_atol")}
+    """RADAU5 on ``case`` at the tight gearshift tolerances times ``factor``."""
+    options = {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
     start = time.perf_counter()
     result = simulate(case, "radau", **options)
     wall = time.perf_counter() - start
     metrics = result.metrics
-    ring = next(record.end for record in result.history.phases if record.name == "I")
+    # the end of the first phase: ring contact (lumped synchronizer), the end of the first film phase (detailed)
+    first_event = result.history.phases[0].end
     return Run(
         wall,
         metrics["steps"],
         metrics["step_halvings"],
         metrics["energy_balance_error"],
-        (ring, metrics["synchronization_time"], metrics["shift_time"]),
+        (first_event, metrics["synchronization_time"], metrics["shift_time"]),
         metrics["peak_pin_force"],
         metrics,
     )
@@ -81,46 +87,62 @@ def deviations(candidate: Run, tight: Run) -> tuple[float, float, str, float]:
     return time_error, force_error, worst, others[worst]
 
 
+def loosest_factor(verdicts: dict) -> float | None:
+    """The loosest factor that, like every tighter one, has a true verdict."""
+    loosest = None
+    for factor in sorted(verdicts):
+        if not verdicts[factor]:
+            break
+        loosest = factor
+    return loosest
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", nargs="+", default=DEFAULT_CASES)
-    parser.add_argument("--factors", nargs="+", type=float, default=(30.0, 10.0, 3.0, 1.0))
+    parser.add_argument("--factors", nargs="+", type=float, default=(10.0, 100.0, 1000.0))
     arguments = parser.parse_args()
     accurate_everywhere = dict.fromkeys(arguments.factors, True)
+    with_margin_everywhere = dict.fromkeys(arguments.factors, True)
+    rtol = GEARSHIFT_REFERENCE_TOLERANCES["rtol"]
     print(
-        f"{'case':<30}{'rtol':>9}{'wall s':>9}{'steps':>8}{'halvings':>9}{'energy':>10}{'times':>10}"
-        f"{'peak force':>12}  accurate  worst other summary value"
+        f"{'case':<34}{'rtol':>7}{'wall s':>9}{'steps':>8}{'halvings':>9}{'energy':>10}{'times':>10}"
+        f"{'peak force':>12}  accurate  margin  worst other summary value"
     )
+    default_factors = set()
     for name in arguments.cases:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             case = load_case(CASES / f"{name}.toml")
-        rtol = integrator_options(case, "radau")["rtol"]
+        default_factors.add(reference_tolerances(case)["rtol"] / rtol)
         tight = run(case, TIGHT_FACTOR)
         print(
-            f"{name:<30}{rtol * TIGHT_FACTOR:9.0e}{tight.wall:9.2f}{tight.steps:8d}{tight.halvings:9d}"
+            f"{name:<34}{rtol * TIGHT_FACTOR:7.0e}{tight.wall:9.2f}{tight.steps:8d}{tight.halvings:9d}"
             f"{tight.energy_balance_error:10.1e}  (tight)"
         )
         for factor in arguments.factors:
             candidate = run(case, factor)
             time_error, force_error, worst, worst_error = deviations(candidate, tight)
-            accurate = time_error <= TIME_TOLERANCE and force_error <= FORCE_TOLERANCE and candidate.halvings == 0
+            closed = candidate.halvings == 0
+            accurate = time_error <= TIME_TOLERANCE and force_error <= FORCE_TOLERANCE and closed
+            margin = time_error <= TIME_TOLERANCE / MARGIN and force_error <= FORCE_TOLERANCE / MARGIN and closed
             accurate_everywhere[factor] &= accurate
+            with_margin_everywhere[factor] &= margin
             print(
-                f"{'':<30}{rtol * factor:9.0e}{candidate.wall:9.2f}{candidate.steps:8d}{candidate.halvings:9d}"
+                f"{'':<34}{rtol * factor:7.0e}{candidate.wall:9.2f}{candidate.steps:8d}{candidate.halvings:9d}"
                 f"{candidate.energy_balance_error:10.1e}{time_error:10.1e}{force_error:12.1e}"
-                f"  {'yes' if accurate else 'NO ':<8}  {worst} {worst_error:.1e}"
+                f"  {'yes' if accurate else 'NO':<8}  {'yes' if margin else 'NO':<6}  {worst} {worst_error:.1e}"
             )
-    # the loosest factor that, like every tighter one, is accurate on every case
-    loosest = None
-    for factor in sorted(accurate_everywhere):
-        if not accurate_everywhere[factor]:
-            break
-        loosest = factor
-    print(
-        "loosest accurate on every case: "
-        + (f"rtol {rtol * loosest:.0e} (factor {loosest:g} of the default)" if loosest else "none")
-    )
+    for label, verdicts in (
+        ("accurate", accurate_everywhere),
+        ("accurate with a tenfold margin", with_margin_everywhere),
+    ):
+        loosest = loosest_factor(verdicts)
+        print(
+            f"loosest {label} on every case: "
+            + (f"rtol {rtol * loosest:.0e} (factor {loosest:g})" if loosest else "none of the factors")
+        )
+    print("the cases' default tolerances use factor " + ", ".join(f"{factor:g}" for factor in sorted(default_factors)))
 
 
 if __name__ == "__main__":

@@ -39,6 +39,7 @@ __all__ = [
     "simulate",
     "exudyn_settings",
     "integrator_options",
+    "reference_tolerances",
     "reproducing_command",
     "MAX_STEP_HALVINGS",
     "refined_options",
@@ -69,13 +70,35 @@ def integrator_options(case, integrator: str, **options) -> dict:
     if integrator == "exudyn" and "settings" not in options:
         options["settings"] = exudyn_settings(case)
     if integrator == "radau" and case.kind == "gearshift":
-        # pin deflections ~1e-6 m: positions to 1e-9 m; the unresolved pin modes' velocity
-        # noise need not be tracked (measured: 1909 instead of 26714 steps in phase I)
         # a compliant tooth contact lasts ~0.5 ms, five samples of the output grid: its power is
         # integrated over every accepted step instead (measured: 3.2e-3 of the throughput missed otherwise)
         record_steps = case.dog_teeth.contact == "kelvin_voigt"
-        options = {"rtol": 1e-5, "atol": 1e-9, "velocity_atol": 1e-6, "record_steps": record_steps, **options}
+        options = {**reference_tolerances(case), "record_steps": record_steps, **options}
     return options
+
+
+#: RADAU5's tolerances on a gearshift: rtol, atol on positions [m] and on velocities [m/s]. The pin deflects
+#: ~1e-6 m; the unresolved pin modes' velocity noise need not be tracked (measured: 1909 instead of 26714
+#: steps in phase I at a velocity atol of 1e-6 instead of 1e-9)
+GEARSHIFT_REFERENCE_TOLERANCES = {"rtol": 1e-5, "atol": 1e-9, "velocity_atol": 1e-6}
+#: the factor on those per synchronizer fidelity, with impulsive teeth: the loosest decade at which the
+#: tolerance study (bench/radau_tolerance.py, docs/gearshift.md) found every shipped shift of that fidelity
+#: accurate with a tenfold margin while the position tolerance stays a tenth of the pin's deflection or less
+#: (simple: rtol 1e-3; the study found 1e-2 and 1e-1 accurate too, at position tolerances as large as the
+#: deflection itself; detailed: rtol 1e-4, measured against rtol 1e-5: 1e-3 deviates by 0.26 %)
+MEASURED_LOOSENING = {"simple": 1e2, "detailed": 1e1}
+
+
+def reference_tolerances(case) -> dict:
+    """RADAU5's default tolerances for a gearshift ``case``.
+
+    :data:`GEARSHIFT_REFERENCE_TOLERANCES` times the :data:`MEASURED_LOOSENING` of the case's synchronizer
+    fidelity where the study measured it: with impulsive dog teeth. Compliant (Kelvin-Voigt) teeth were not
+    studied and keep the tight tolerances.
+    """
+    measured = case.dog_teeth.contact == "impulse"
+    factor = MEASURED_LOOSENING[case.synchronizer.fidelity] if measured else 1.0
+    return {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
 
 
 def refined_options(integrator: str, options: dict, halvings: int) -> dict:

@@ -37,6 +37,12 @@ case agreed to 1e-9. The detailed 2->3 shift on Exudyn was re-taken when its see
 compiled onto a copy of their six coordinates (issue 11): its times and forces moved by 1e-10 to
 2e-10, the pin force sampled at ring contact by 4e-6 and the energy balance residual by 3e-6 of
 itself (another Newton path: the copy's constraints); RADAU5 and every other case agreed to 1e-9.
+The 13 RADAU5 gearshift entries were re-taken on 2026-12-24 when the reference's default tolerances
+became the loosest the tolerance study measured accurate (simulation.reference_tolerances: rtol 1e-3
+for the simple synchronizer, 1e-4 for the detailed one, from 1e-5): their times and peak pin forces
+moved by at most 4.2e-5 relative, the strike counts and energy balances stayed, the steps fell from
+7103-26513 to 1638-4970, and they still meet Exudyn within 7.5e-5 (shift), 9.6e-5 (synchronization)
+and 1.0e-4 (peak pin force), as before; every other entry agreed to 1e-9.
 The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
