@@ -178,28 +178,30 @@ def unrankable(metrics: dict[str, dict[str, object]]) -> str | None:
 
 #: Integrator spread of each verdict metric on gearshift cases: the largest relative difference between
 #: Exudyn's generalized-alpha and RADAU5 over the five shipped 2->3 motion-law cases, rounded up to two
-#: digits (measured 2026-12-18 by ``bench/integrator_spread.py``; a slow test measures it again and fails
+#: digits (measured 2026-12-24 by ``bench/integrator_spread.py``, after RADAU5's default rtol went from 1e-5
+#: to 1e-3: the wear spreads fell up to 19-fold, the impact speed and cam torque ones grew to 9e-5 and 4e-5;
+#: a slow test measures it again and fails
 #: when the table is below the measurement or more than twice above it). A comparison of gearshift cases
 #: widens each metric's tie tolerance to at least this spread, so a difference the two integrators do not
 #: agree on (the pin force at ring contact: 6.6 %) is not ranked.
 MEASURED_INTEGRATOR_SPREAD = {
-    "shift_time": 4.3e-05,  # measured 4.23e-05
-    "synchronization_time": 4.9e-05,  # measured 4.85e-05
+    "shift_time": 5e-05,  # measured 4.9e-05
+    "synchronization_time": 5.7e-05,  # measured 5.69e-05
     "groove_velocity_step": 0,  # measured 0
     "peak_groove_speed": 1.2e-06,  # measured 1.15e-06
-    "max_impact_speed": 2.2e-05,  # measured 2.15e-05
-    "peak_pin_force": 2.3e-05,  # measured 2.22e-05
+    "max_impact_speed": 8.7e-05,  # measured 8.63e-05
+    "peak_pin_force": 3.7e-05,  # measured 3.62e-05
     "pin_force_at_ring_contact": 0.067,  # measured 0.0661
-    "peak_shift_force": 4.9e-05,  # measured 4.82e-05
-    "peak_cam_torque": 6.3e-06,  # measured 6.26e-06
-    "friction_work": 3.8e-06,  # measured 3.74e-06
-    "wear_pin_peak": 0.0028,  # measured 0.00278
-    "wear_pin_mean": 0.00062,  # measured 0.00061
-    "pin_uniformity_index": 0.0022,  # measured 0.00217
-    "wear_groove_peak": 4.3e-05,  # measured 4.23e-05
-    "wear_groove_mean": 0.00059,  # measured 0.000586
-    "groove_uniformity_index": 0.00055,  # measured 0.000544
-    "wear_total": 0.00062,  # measured 0.00061
+    "peak_shift_force": 8.1e-05,  # measured 8.04e-05
+    "peak_cam_torque": 3.7e-05,  # measured 3.62e-05
+    "friction_work": 3.8e-06,  # measured 3.77e-06
+    "wear_pin_peak": 0.00015,  # measured 0.000147
+    "wear_pin_mean": 0.00013,  # measured 0.00012
+    "pin_uniformity_index": 9e-05,  # measured 8.99e-05
+    "wear_groove_peak": 6.9e-05,  # measured 6.83e-05
+    "wear_groove_mean": 0.00016,  # measured 0.000151
+    "groove_uniformity_index": 0.00019,  # measured 0.000185
+    "wear_total": 0.00013,  # measured 0.00012
 }
 
 
