@@ -167,11 +167,15 @@ def test_every_shipped_alternative_closes_the_balance(case_data, name, variant):
     """The shipped alternatives (Hertz line flanks, Kelvin-Voigt teeth) on every shipped shift, Exudyn.
 
     Measured 2026-12-18: all below 2e-4; the Hertz line law on the constant-speed grooves after one
-    halving (2.5e-3 to 8.7e-3 at 0.05 ms). About 2 minutes.
+    halving (2.5e-3 to 8.7e-3 at 0.05 ms). Since the constant-speed cases step at 0.05 ms with the
+    flank contacts at 0.01 ms (2026-12-23), Kelvin-Voigt teeth there close after one halving on the
+    1->2 and 3->2 shifts (2026-12-24: 1.2e-4 and 1.3e-4 halved, above 1e-3 before) and at 4.8e-4 and
+    7.1e-4 without one on 2->3 and 3->4: the contact-driven step resolves the flank contacts, not the
+    0.5 ms compliant tooth contact. About 2 minutes.
     """
     section, key, value = variant
     data = case_data(name)
     data[section][key] = value
     result = simulate(_case(data))
     assert result.metrics["energy_balance_error"] <= data["simulation"].get("energy_balance_tolerance", 1e-3)
-    assert result.metrics["step_halvings"] <= (1 if value == "hertz_line" and "constant_speed" in name else 0)
+    assert result.metrics["step_halvings"] <= (1 if "constant_speed" in name else 0)
