@@ -259,7 +259,7 @@ def _shorter_step(system, watch, step_size, phase, events, recorder):
     if not np.all(np.isfinite(system.model.applied_force(phase, state.t + trial, state.q, state.v))):
         likely = "the applied forces are not finite there: a law evaluated outside its domain"
     else:
-        likely = "a force law discontinuous in the state, or a locked mechanism"
+        likely = "a force law discontinuous in the state, a locked mechanism, or a stiffness at the edge of its range"
     raise SimulationError(
         phase, watch.t, f"Newton iteration did not converge even at a step of {trial:.1e} s ({likely})"
     )

@@ -15,6 +15,7 @@ from exu_synchro import simulation as simulation_module
 from exu_synchro.cases import parse_case
 from exu_synchro.models import build_model
 from exu_synchro.models.compiled_laws import SCALAR_OPS
+from exu_synchro.models.phases import Event, Phase, PhaseModel
 from exu_synchro.models.synchronizer_laws import SynchronizerLaws
 from exu_synchro.results.energy import energy_residual, largest_phase_residual, phase_residuals
 from exu_synchro.solvers import SimulationError, integrate
@@ -100,11 +101,31 @@ def test_a_non_finite_model_is_a_failed_set_up_not_a_traceback(case_data, integr
     assert failure.value.result is None and failure.value.history is None  # no model, no series
 
 
-def test_a_singular_newton_matrix_is_a_failed_run_not_a_traceback(case_data):
-    """A fork stiffness of 1e300 N/m makes Exudyn's Newton matrix singular in the first step."""
-    with pytest.raises(SimulationError, match="Exudyn stopped") as failure:
+def test_an_absurd_stiffness_is_a_failed_run_not_a_traceback(case_data):
+    """A fork stiffness of 1e300 N/m: Newton fails at every halved step, and the message names the stiffness.
+
+    (Until 2026-12-24 Exudyn differentiated the body numerically, and this stiffness made its Newton
+    matrix singular in the first step; with the body's Jacobian given, Newton runs and fails to converge.)
+    """
+    with pytest.raises(SimulationError, match="did not converge.*stiffness at the edge of its range") as failure:
         simulate(_forced_fork_stiffness(case_data, 1e300), "exudyn")
     assert failure.value.phase == "I"
+
+
+def test_an_error_raised_inside_exudyn_is_a_failed_run_not_a_traceback():
+    """A law raising ValueError inside Exudyn's step (a Python force callback) stops the run with phase and time."""
+
+    def force(t, q, v):
+        if t > 0.01:
+            raise ValueError("the law's table ends at 10 ms")
+        return np.array([1.0])
+
+    phases = {"push": Phase("push", (), force, (Event("far", lambda s: s.q[0] - 1.0, None),))}
+    model = PhaseModel(["x"], np.eye(1), [0.0], [0.0], {}, phases, "push", 1.0)
+    with pytest.raises(SimulationError, match="Exudyn stopped: .*table ends at 10 ms") as failure:
+        integrate(model, "exudyn")
+    assert failure.value.phase == "push"
+    assert failure.value.time == pytest.approx(0.01, abs=1e-3)
 
 
 @pytest.mark.parametrize("integrator", ["exudyn", "radau"])

@@ -42,7 +42,12 @@ became the loosest the tolerance study measured accurate (simulation.reference_t
 for the simple synchronizer, 1e-4 for the detailed one, from 1e-5): their times and peak pin forces
 moved by at most 4.2e-5 relative, the strike counts and energy balances stayed, the steps fell from
 7103-26513 to 1638-4970, and they still meet Exudyn within 7.5e-5 (shift), 9.6e-5 (synchronization)
-and 1.0e-4 (peak pin force), as before; every other entry agreed to 1e-9.
+and 1.0e-4 (peak pin force), as before; every other entry agreed to 1e-9. The 13 Exudyn gearshift
+entries were re-taken the same day when the pin body got a Jacobian callback in the phases where no law
+acts on it (Exudyn differentiated its linear terms numerically before): shift and synchronization times
+and peak pin forces moved by 1e-12 to 5.5e-8 relative, strike counts stayed, the largest relative
+changes were of small numbers (energy balance residuals up to 3e-2 of themselves, the wear of the pin's
+unloaded tail nodes 1.3e-4); the other entries agreed to 1e-9.
 The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two

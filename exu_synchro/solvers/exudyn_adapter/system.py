@@ -82,8 +82,10 @@ class ExudynSystem(ItemBuilder):
             )
         )
         self._with_user_function = with_user_function
-        # (force, Jacobian) callbacks attached to the body, 0 = none; the current phase's force law
-        self._callbacks = (0, 0)
+        #: the (force, Jacobian) callbacks attached to each object that carries them (None = none)
+        self._callbacks = {}
+        #: what the body's Jacobian callback returns when no law of the phase acts on it (K and D are Exudyn's)
+        self._no_force_jacobian = np.zeros((n, n))
         self._phase_force = None
         self._constraint_objects = {}
         for name, constraint in model.constraints.items():
@@ -177,11 +179,21 @@ class ExudynSystem(ItemBuilder):
         block = np.ix_(coordinates, coordinates)
         return -(factor_q * d_q[block] + factor_v * d_v[block])
 
+    def _constant_jacobian(self, mbs, t, item_number, q, q_t, factor_q, factor_v):
+        # without a callback Exudyn differentiates the whole body numerically, one column per coordinate (measured
+        # at 44 coordinates: 150-200 us a refresh against 22 us with this callback); its own K and D come on top
+        return self._no_force_jacobian
+
     def _attach_callbacks(self, phase: str):
-        """Attach the Python force (and Jacobian) callback only while ``phase`` has applied forces."""
+        """Attach the Python force (and Jacobian) callback only while ``phase`` has applied forces.
+
+        The body always gets a Jacobian callback on the fast path: the phase's, or :meth:`_constant_jacobian`
+        where no law of the phase acts on it, so that Exudyn never differentiates it numerically.
+        """
         current = self.model.phases[phase]
-        wanted = (0, 0)
-        jacobian = self._jacobian_callback if current.jacobian is not None and self._with_user_function else 0
+        # None = no callback (Exudyn's 0); compared by identity: a compiled function does not compare with ==
+        wanted = (None, None)
+        jacobian = self._jacobian_callback if current.jacobian is not None and self._with_user_function else None
         if phase in self._compiled_phase_forces:
             # the model's Jacobian, called only when Newton refreshes it: Exudyn's own differences of the compiled
             # force are not mirror-symmetric (tests/exu_synchro/models/test_mirror_symmetry.py)
@@ -189,15 +201,18 @@ class ExudynSystem(ItemBuilder):
         elif self._with_user_function and current.force is not None:
             wanted = (self._force_callback, jacobian)
         self._phase_force = current.force
-        if any(new is not old for new, old in zip(wanted, self._callbacks)):
-            # a Python force always acts on the body, compiled laws on the force object (the body or the law copy)
-            carrier = self._force_object if phase in self._compiled_phase_forces else self._body
-            objects = (self._body,) if self._force_object is self._body else (self._body, self._force_object)
-            for item in objects:
-                force, jacobian = wanted if item is carrier else (0, 0)
-                self.mbs.SetObjectParameter(item, "forceUserFunction", force)
-                self.mbs.SetObjectParameter(item, "jacobianUserFunction", jacobian)
-            self._callbacks = wanted
+        # a Python force always acts on the body, compiled laws on the force object (the body or the law copy)
+        carrier = self._force_object if phase in self._compiled_phase_forces else self._body
+        constant = self._constant_jacobian if self._with_user_function else None
+        for item in (self._body,) if self._force_object is self._body else (self._body, self._force_object):
+            force, jacobian = wanted if item is carrier else (None, None)
+            if item is self._body and force is None:
+                jacobian = constant
+            attached = self._callbacks.get(item, (None, None))
+            if attached[0] is not force or attached[1] is not jacobian:
+                self.mbs.SetObjectParameter(item, "forceUserFunction", 0 if force is None else force)
+                self.mbs.SetObjectParameter(item, "jacobianUserFunction", 0 if jacobian is None else jacobian)
+                self._callbacks[item] = (force, jacobian)
 
     # ------------------------------------------------------------ constraints
     def activate(self, phase: str, t: float, activation_values: dict[str, float]):
@@ -434,7 +449,11 @@ class ExudynSystem(ItemBuilder):
                 raise cause from error
             detail = str(cause) if cause is not None else str(error).strip().splitlines()[0]
             cause = f"Exudyn stopped: {detail} (a stiffness, mass or step at the edge of its range?)"
-            raise SimulationError(self.phase or "(start)", t, cause) from error
+            # the step that failed ends at Exudyn's present time; it began one step earlier
+            integration = self._simulation.timeIntegration
+            step = (integration.endTime - integration.startTime) / integration.numberOfSteps
+            failed_at = max(t, self.mbs.systemData.GetTime() - step)
+            raise SimulationError(self.phase or "(start)", failed_at, cause) from error
 
     def run(self, t: float, end_time: float, observer, step_size: float | None = None) -> bool:
         """Step at ``step_size`` (default: the settings' one) from ``t`` towards ``end_time`` inside Exudyn's loop.
