@@ -31,7 +31,11 @@ Measured pitfalls of Exudyn 1.13 (docs/gearshift.md, docs/synchronizer.md): the 
 is its end time, so rheonomic offsets are set for ``t + h`` before the step; the Jacobian is refreshed at every
 constraint switch (``solverSignalJacobianUpdate``), else modified Newton converges to a wrong solution. Exudyn's
 consistent initial accelerations leave out the prescribed accelerations of rheonomic constraints and guides: they
-are written in (tests/exu_synchro/solvers/test_switch_restarts.py).
+are written in (tests/exu_synchro/solvers/test_switch_restarts.py). Without a ``jacobianUserFunction`` Exudyn
+differentiates an ``ObjectGenericODE2`` numerically, one column per coordinate, even when it has only constant
+matrices: the body always gets one (a constant zero block where no law acts on it, Exudyn adding K and D). A
+connector on a coordinate marker is differentiated over all the coordinates of the marker's node (17 limit stops on
+the 44-coordinate node: about 130 us a Newton refresh).
 
 The package has two modules: :mod:`.items` imports Exudyn and assembles a model's items
 (:class:`~.items.ItemBuilder`: guides, compiled forces, compiled phase laws; the solver settings), and
