@@ -77,8 +77,8 @@ class ItemBuilder:
     """Adds the items of a model's guides, compiled forces and compiled phase laws to ``self.mbs``.
 
     Mixed into :class:`~exu_synchro.solvers.exudyn_adapter.system.ExudynSystem`, whose constructor sets what these
-    methods read (``mbs``, ``model``, the body node ``_node``, the force object ``_force_object``) and the lists they
-    fill (``guides``, ``_copies``, ``_driven_links``, ``_symbolic_functions``, ``_guide_functions``).
+    methods read (``mbs``, ``model``, the body's ``_coordinate_nodes``, the force object ``_force_object``) and
+    the lists they fill (``guides``, ``_copies``, ``_driven_links``, ``_symbolic_functions``, ``_guide_functions``).
     """
 
     def _add_guide(self, contacts, ground_coordinate, ground_coordinates):
@@ -98,9 +98,7 @@ class ItemBuilder:
             contact_state = mbs.AddNode(
                 items.NodeGenericData(numberOfDataCoordinates=3, initialCoordinates=[0.0, 0.0, state])
             )
-            coordinate_marker = mbs.AddMarker(
-                items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(coordinate))
-            )
+            coordinate_marker = self._body_coordinate_marker(int(coordinate))
             mbs.AddObject(
                 items.ObjectConnectorCoordinateSpringDamperExt(
                     markerNumbers=[guide_marker, coordinate_marker],
@@ -277,9 +275,14 @@ class ItemBuilder:
         self._copies.append((coordinates, node))
         return copy
 
+    def _body_coordinate_marker(self, index: int):
+        """A marker on body coordinate ``index`` (on the body node that holds it)."""
+        node, coordinate = self._coordinate_nodes[index]
+        return self.mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+
     def _tie_to_body(self, index, node, coordinate):
         """A ``CoordinateConstraint`` that makes ``coordinate`` of a copy ``node`` follow body coordinate ``index``."""
         mbs = self.mbs
-        body_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=self._node, coordinate=int(index)))
+        body_marker = self._body_coordinate_marker(int(index))
         copy_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
         mbs.AddObject(items.CoordinateConstraint(markerNumbers=[body_marker, copy_marker]))

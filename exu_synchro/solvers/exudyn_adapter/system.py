@@ -30,6 +30,30 @@ def _law_coordinates(model, phases) -> list:
     )
 
 
+def _body_blocks(model) -> list[tuple[int, int]]:
+    """Contiguous blocks ``(start, stop)`` of the body's coordinates, one Exudyn node each.
+
+    A connector on a coordinate marker is differentiated by Exudyn over all the coordinates of the marker's
+    node (17 limit stops on one 44-coordinate node: 130 us a Newton refresh), so every guide-contact coordinate
+    begins a block of its own; a constraint row must lie within one block (its marker is one node's
+    coordinates), so no block begins inside a row's span.
+    """
+    starts = {0} | {int(index) for contacts in model.contacts for index in contacts.coordinates}
+    for constraint in model.constraints.values():
+        used = np.flatnonzero(np.asarray(constraint.row, dtype=float))
+        if used.size:
+            starts -= set(range(int(used[0]) + 1, int(used[-1]) + 1))
+    starts = sorted(starts)
+    return list(zip(starts, starts[1:] + [model.size]))
+
+
+def _block_of(blocks, row: np.ndarray) -> int:
+    """Index of the block that holds every coordinate ``row`` uses (:func:`_body_blocks` keeps one)."""
+    used = np.flatnonzero(row)
+    first = int(used[0]) if used.size else 0
+    return next(i for i, (start, stop) in enumerate(blocks) if start <= first < stop)
+
+
 class _Snapshot(NamedTuple):
     """A saved solver state: Exudyn's system state, the accelerations, the time, whether the next step restarts."""
 
@@ -62,20 +86,30 @@ class ExudynSystem(ItemBuilder):
         self._container = exu.SystemContainer()
         mbs = self._container.AddSystem()
         self.mbs = mbs
-        self._node = mbs.AddNode(
-            items.NodeGenericODE2(
-                numberOfODE2Coordinates=n,
-                referenceCoordinates=[0.0] * n,
-                initialCoordinates=list(model.initial_positions),
-                initialCoordinates_t=list(model.initial_velocities),
+        blocks = _body_blocks(model)
+        #: the body's nodes, one per block of coordinates, added first: their coordinates are Exudyn's first n
+        self._body_nodes = [
+            mbs.AddNode(
+                items.NodeGenericODE2(
+                    numberOfODE2Coordinates=stop - start,
+                    referenceCoordinates=[0.0] * (stop - start),
+                    initialCoordinates=list(model.initial_positions[start:stop]),
+                    initialCoordinates_t=list(model.initial_velocities[start:stop]),
+                )
             )
-        )
+            for start, stop in blocks
+        ]
+        #: (body node, coordinate in it) of every body coordinate
+        self._coordinate_nodes = [
+            (node, index - start)
+            for node, (start, stop) in zip(self._body_nodes, blocks)
+            for index in range(start, stop)
+        ]
         ground = mbs.AddNode(items.NodePointGround())
-        marker = mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=self._node))
         ground_marker = mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=ground))
         self._body = mbs.AddObject(
             items.ObjectGenericODE2(
-                nodeNumbers=[self._node],
+                nodeNumbers=self._body_nodes,
                 massMatrix=model.mass_matrix,
                 stiffnessMatrix=model.stiffness_matrix,
                 dampingMatrix=model.damping_matrix,
@@ -88,11 +122,15 @@ class ExudynSystem(ItemBuilder):
         self._no_force_jacobian = np.zeros((n, n))
         self._phase_force = None
         self._constraint_objects = {}
+        block_markers = [mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=node)) for node in self._body_nodes]
         for name, constraint in model.constraints.items():
+            row = np.asarray(constraint.row, dtype=float)
+            block = _block_of(blocks, row)
+            start, stop = blocks[block]
             self._constraint_objects[name] = mbs.AddObject(
                 items.CoordinateVectorConstraint(
-                    markerNumbers=[marker, ground_marker],
-                    scalingMarker0=np.atleast_2d(np.asarray(constraint.row, dtype=float)),
+                    markerNumbers=[block_markers[block], ground_marker],
+                    scalingMarker0=np.atleast_2d(row[start:stop]),
                     scalingMarker1=np.zeros((1, 0)),
                     offset=[0.0],
                     activeConnector=False,
