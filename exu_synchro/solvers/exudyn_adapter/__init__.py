@@ -2,8 +2,9 @@
 
 :class:`ExudynSystem` realises a :class:`~exu_synchro.models.phases.PhaseModel` as
 
-- one ``NodeGenericODE2`` holding all generalized coordinates and one ``ObjectGenericODE2`` with the constant mass,
-  stiffness and damping matrices; its ``forceUserFunction`` is, per phase, none, the phase's
+- ``NodeGenericODE2`` nodes holding the generalized coordinates in contiguous blocks (every guide-contact
+  coordinate begins a block, no constraint row spans two) and one ``ObjectGenericODE2`` on them with the constant
+  mass, stiffness and damping matrices; its ``forceUserFunction`` is, per phase, none, the phase's
   :class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled to an Exudyn symbolic expression (models of up to
   six coordinates: longer symbolic vectors abort Exudyn) or a Python callback of the phase's ``force``; a longer
   model whose PhaseLaws act on six coordinates or fewer gets them compiled on a massless copy of those coordinates
@@ -35,7 +36,7 @@ are written in (tests/exu_synchro/solvers/test_switch_restarts.py). Without a ``
 differentiates an ``ObjectGenericODE2`` numerically, one column per coordinate, even when it has only constant
 matrices: the body always gets one (a constant zero block where no law acts on it, Exudyn adding K and D). A
 connector on a coordinate marker is differentiated over all the coordinates of the marker's node (17 limit stops on
-the 44-coordinate node: about 130 us a Newton refresh).
+the 44-coordinate node: about 130 us a Newton refresh), hence the blocks.
 
 The package has two modules: :mod:`.items` imports Exudyn and assembles a model's items
 (:class:`~.items.ItemBuilder`: guides, compiled forces, compiled phase laws; the solver settings), and
