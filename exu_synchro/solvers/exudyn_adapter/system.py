@@ -337,10 +337,9 @@ class ExudynSystem(ItemBuilder):
         """Snapshot of the state reached at ``t`` and its model state (one read of Exudyn's state: the observer's)."""
         data, n = self.mbs.systemData, self.model.size
         state = data.GetSystemState()
-        algebraic = state[3]
         return (
             _Snapshot(state, data.GetODE2Coordinates_tt(), t, self._mode == "restart"),
-            StepState(t, state[0][:n], state[1][:n], {name: float(algebraic[i]) for name, i in self._active_ae}, phase),
+            StepState(t, state[0][:n], state[1][:n], self._multipliers(state[3]), phase),
         )
 
     def restore(self, snapshot: _Snapshot):
