@@ -39,6 +39,7 @@ __all__ = [
     "simulate",
     "exudyn_settings",
     "integrator_options",
+    "integrator_settings",
     "reference_tolerances",
     "reproducing_command",
     "MAX_STEP_HALVINGS",
@@ -99,6 +100,21 @@ def reference_tolerances(case) -> dict:
     measured = case.dog_teeth.contact == "impulse"
     factor = MEASURED_LOOSENING[case.synchronizer.fidelity] if measured else 1.0
     return {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
+
+
+def integrator_settings(integrator: str, options: dict) -> dict:
+    """The settings a run's numbers depend on, as summary.json records them (steps [s], tolerances).
+
+    Exudyn: the step and the contact step (``None`` without one); RADAU5: rtol and the absolute tolerances
+    on positions and velocities (``None``: the integrator's default, or ``atol`` for the velocities).
+    """
+    if integrator == "exudyn":
+        settings = options["settings"]
+        return {"step_size": settings.step_size, "contact_step_size": settings.contact_step_size}
+    defaults = {
+        name: parameter.default for name, parameter in inspect.signature(INTEGRATORS["radau"]).parameters.items()
+    }
+    return {name: options.get(name, defaults[name]) for name in ("rtol", "atol", "velocity_atol")}
 
 
 def refined_options(integrator: str, options: dict, halvings: int) -> dict:
@@ -230,9 +246,10 @@ def _simulate_until_balanced(case, integrator: str, options: dict):
     for halvings in range(MAX_STEP_HALVINGS + 1):
         with _failing_as("set-up", 0.0, "the model cannot be built"):
             model = build_model(case)  # a built model keeps its run state: one model per integration
+        run_options = refined_options(integrator, base_options, halvings)
         try:
             with failures_carry_history():
-                history = integrate(model, integrator, **refined_options(integrator, base_options, halvings))
+                history = integrate(model, integrator, **run_options)
         except SimulationError as error:
             if error.history is not None:
                 _with_partial_result(error, case, model, error.history)
@@ -256,6 +273,7 @@ def _simulate_until_balanced(case, integrator: str, options: dict):
         error = result.metrics["energy_balance_error"]
         if error <= tolerance:
             result.metrics["step_halvings"] = halvings
+            result.metrics["integrator_settings"] = integrator_settings(integrator, run_options)
             return result
     phase, start, residual = largest_phase_residual(model, history)
     refinement = "step" if integrator == "exudyn" else "RADAU5 tolerances (as for a halved step)"

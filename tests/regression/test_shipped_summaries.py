@@ -47,7 +47,8 @@ entries were re-taken the same day when the pin body got a Jacobian callback in 
 acts on it (Exudyn differentiated its linear terms numerically before): shift and synchronization times
 and peak pin forces moved by 1e-12 to 5.5e-8 relative, strike counts stayed, the largest relative
 changes were of small numbers (energy balance residuals up to 3e-2 of themselves, the wear of the pin's
-unloaded tail nodes 1.3e-4); the other entries agreed to 1e-9.
+unloaded tail nodes 1.3e-4); the other entries agreed to 1e-9. The key integrator_settings (the step or
+the tolerances a run used) was added to every entry the same day; nothing else differed.
 The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
