@@ -111,10 +111,13 @@ def integrator_settings(integrator: str, options: dict) -> dict:
     if integrator == "exudyn":
         settings = options["settings"]
         return {"step_size": settings.step_size, "contact_step_size": settings.contact_step_size}
-    defaults = {
-        name: parameter.default for name, parameter in inspect.signature(INTEGRATORS["radau"]).parameters.items()
-    }
+    defaults = _radau_defaults()
     return {name: options.get(name, defaults[name]) for name in ("rtol", "atol", "velocity_atol")}
+
+
+def _radau_defaults() -> dict:
+    """The defaults of the RADAU5 integrator's keyword arguments."""
+    return {name: parameter.default for name, parameter in inspect.signature(INTEGRATORS["radau"]).parameters.items()}
 
 
 def refined_options(integrator: str, options: dict, halvings: int) -> dict:
@@ -124,9 +127,7 @@ def refined_options(integrator: str, options: dict, halvings: int) -> dict:
     if integrator == "exudyn":
         settings = options["settings"]
         return {**options, "settings": settings.halved(halvings)}
-    defaults = {
-        name: parameter.default for name, parameter in inspect.signature(INTEGRATORS["radau"]).parameters.items()
-    }
+    defaults = _radau_defaults()
     factor = _RADAU_TOLERANCE_FACTOR**halvings
     refined = dict(options)
     for name in ("rtol", "atol", "velocity_atol"):

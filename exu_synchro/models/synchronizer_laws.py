@@ -138,16 +138,19 @@ class SynchronizerLaws:
             elif index == len(times):
                 force = values[-1]
             else:
-                fraction = (t - times[index - 1]) / (times[index] - times[index - 1])
-                force = values[index - 1] + fraction * (values[index] - values[index - 1])
+                force = self._table_segment(index, t)
             self._last_shift_force = (t, force)
             return force
         force = values[-1]
         for index in range(len(times) - 1, 0, -1):
-            fraction = (t - times[index - 1]) / (times[index] - times[index - 1])
-            segment = values[index - 1] + fraction * (values[index] - values[index - 1])
-            force = ops.where(t < times[index], segment, force)
+            force = ops.where(t < times[index], self._table_segment(index, t), force)
         return ops.where(t < times[0], values[0], force)
+
+    def _table_segment(self, index: int, t):
+        """The force table's straight line between points ``index - 1`` and ``index``, at ``t``."""
+        times, values = self.force_times, self.force_values
+        fraction = (t - times[index - 1]) / (times[index] - times[index - 1])
+        return values[index - 1] + fraction * (values[index] - values[index - 1])
 
     def dynamic_viscosity(self, t, ops=SCALAR_OPS):
         """Oil dynamic viscosity [Pa s] with the temperature rising linearly over the stated time."""

@@ -532,10 +532,8 @@ class ExudynSystem(ItemBuilder):
             q = self.positions()
             values = {c: float(np.dot(self.model.constraints[c].row, q)) for c in self.model.phases[name].constraints}
             self.activate(name, start, values)
-            integration.startTime, integration.endTime, integration.numberOfSteps = start, end, count
-            integration.generalizedAlpha.computeInitialAccelerations = True
-            self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
-            self._solver.SolveSteps(self.mbs, self._simulation)
+            self._initialize_at(start, end, count)
+            self._solve_steps(start)
             # the step index counts from 1 in every run
             steps += self._solver.it.currentStepIndex - 1
         return steps
