@@ -31,19 +31,22 @@ def best_of(repeat, *functions, clock=time.perf_counter):
     return [(min(record), statistics.median(record)) for record in times]
 
 
-def time_paths(case_path, build_model, repeat, radau_repeat, clock=time.perf_counter):
+def time_paths(case_path, build_model, repeat, radau_repeat, clock=time.perf_counter, overrides=None):
     """Time a case on the fast path, on RADAU5 and on the bare Exudyn model of the same size.
 
     The bare model is the same Exudyn system (node, matrices, the C++ items of
     guide contacts and compiled forces, constraint objects) with the simulation's solver
     settings and the same steps over the simulated time, run by Exudyn's
-    ``SolveDynamic`` without any Python callback. ``clock`` as in :func:`best_of`.
-    Returns the case, the fast-path result, ``{path: (best, median)}`` and the
-    bare model's step count.
+    ``SolveDynamic`` without any Python callback. ``clock`` as in :func:`best_of`;
+    ``overrides`` (dotted field -> value) change the case. Returns the case,
+    the fast-path result, ``{path: (best, median)}`` and the bare model's
+    step count.
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         case = load_case(case_path)
+    if overrides:
+        case = case.updated(overrides)
     result = simulate(case)
     settings = exudyn_settings(case)
     shift_time = result.metrics["shift_time"]

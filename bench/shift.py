@@ -19,7 +19,9 @@ the bare model; RADAU5 path under 10 s.
 
 ``--all`` times every shipped robotized case in turn (issue 11 asks each to be
 within 1.5x of its bare model) and prints one table per case; ``--cases GLOB``
-times the shipped cases that match.
+times the shipped cases that match. ``--foundation hertz_line`` puts the
+pins of the timed cases on the Hertz line law (compiled connectors; the bare
+model then has the same connectors).
 
 (OpenBLAS threads can make the 40x40 LU factorizations of RADAU5 much slower on
 a 2-core machine; the library cannot change that after numpy is loaded.)
@@ -49,15 +51,19 @@ def main():
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--all", action="store_true", help="every shipped robotized case, one table each")
     parser.add_argument("--cases", help="glob of shipped cases to time instead (e.g. 'robotized_*motor.toml')")
+    parser.add_argument(
+        "--foundation", choices=("linear", "hertz_line"), help="the pins' flank law (default: the case's)"
+    )
     arguments = parser.parse_args()
     pattern = arguments.cases or ("robotized_*.toml" if arguments.all else None)
+    overrides = {"pin.foundation": arguments.foundation} if arguments.foundation else None
     for path in sorted(CASES.glob(pattern)) if pattern else [CASE]:
-        report(path, arguments.repeat, time.process_time if arguments.cpu else time.perf_counter)
+        report(path, arguments.repeat, time.process_time if arguments.cpu else time.perf_counter, overrides)
 
 
-def report(path, repeat, clock):
+def report(path, repeat, clock, overrides=None):
     """Time one case on the three paths and print its table and targets."""
-    case, result, timings, bare_steps = time_paths(path, build_gearshift_model, repeat, 1, clock)
+    case, result, timings, bare_steps = time_paths(path, build_gearshift_model, repeat, 1, clock, overrides)
     size = len(build_gearshift_model(case).coordinate_names)
     print(
         f"{case.name}: {size} coordinates, {result.metrics['shift_time'] * 1e3:.1f} ms simulated, "

@@ -20,11 +20,9 @@ condition to the phase events.
     generalized force on ``theta`` is ``-dV/dtheta = -h'(theta) sum_i F_i``,
     so the flank power on the pin, ``sum F_i w_i'``, and on the cam,
     ``-sum F_i s'``, cancel up to the flank contact's own storage and damping.
-    With the linear flank law the groove is a guide moved by ``theta``
-    (:meth:`MotorDrivenCam.motion`, the guide contacts' ``driver``) and the
-    torque line a compiled force (:meth:`MotorDrivenCam.compiled_forces`);
-    with the Hertz line law the reaction and the torque are part of the Python
-    flank force (:meth:`MotorDrivenCam.add_reaction`).
+    The groove is a guide moved by ``theta`` (:meth:`MotorDrivenCam.motion`,
+    the guide contacts' ``driver``, which react on it) and the torque line a
+    compiled force (:meth:`MotorDrivenCam.compiled_forces`).
 """
 
 from __future__ import annotations
@@ -104,16 +102,6 @@ class ConstantSpeedCam:
 
     def set_initial_velocity(self, velocities: np.ndarray) -> None:
         """A prescribed cam has no velocity coordinate."""
-
-    def add_reaction(self, total: np.ndarray, flank: np.ndarray, q, v) -> None:
-        """A prescribed cam takes its reaction from outside the model (its drive is ideal)."""
-
-    def add_jacobian(self, d_q, d_v, w_dofs, flank, d_w, d_wdot, q, v) -> None:
-        """No cam coordinate, no entries."""
-
-    def powers(self, flank: np.ndarray, w_rates: np.ndarray, groove_speed: float, q, v) -> dict[str, float]:
-        """Power of the groove flanks on the pin [W]: the input of the constant-speed drive."""
-        return {"flanks": float(flank @ w_rates)}
 
 
 class MotorDrivenCam:
@@ -219,54 +207,6 @@ class MotorDrivenCam:
 
     def set_initial_velocity(self, velocities: np.ndarray) -> None:
         velocities[self.index] = self.initial_speed
-
-    def add_reaction(self, total: np.ndarray, flank: np.ndarray, q, v) -> None:
-        """Generalized force on ``theta``: flank reaction ``-h'(theta) sum F_i`` plus the motor torque.
-
-        ``flank`` are the net flank forces on the pin nodes (+w).
-        """
-        theta = float(q[self.index])
-        total[self.index] = -float(self.law.velocity(theta)) * float(np.sum(flank)) + float(self.torque(v[self.index]))
-
-    def add_jacobian(self, d_q, d_v, w_dofs, flank, d_w, d_wdot, q, v) -> None:
-        """Entries of ``dQ/dq``, ``dQ/dv`` that couple ``theta`` with the pin ``w`` DOFs.
-
-        The flank forces depend on ``s - w_i`` and ``s' - w_i'`` only, so
-        ``dF_i/ds = -dF_i/dw_i`` and ``dF_i/ds' = -dF_i/dw_i'``; with
-        ``s = h(theta)``, ``s' = h'(theta) theta'``::
-
-            dF_i/dtheta  = -(dF_i/dw_i h' + dF_i/dw_i' h'' theta')
-            dF_i/dtheta' = -dF_i/dw_i' h'
-            Q_theta = -h' sum F_i + T(theta'):
-            dQ_theta/dw_i  = -h' dF_i/dw_i,        dQ_theta/dw_i' = -h' dF_i/dw_i'
-            dQ_theta/dtheta  = -h'' sum F_i - h' sum dF_i/dtheta
-            dQ_theta/dtheta' = -h' sum dF_i/dtheta' + dT/dtheta'
-        """
-        k = self.index
-        theta, speed = float(q[k]), float(v[k])
-        slope = float(self.law.velocity(theta))
-        curvature = float(self.law.acceleration(theta))
-        d_flank_d_theta = -(d_w * slope + d_wdot * curvature * speed)
-        d_flank_d_speed = -d_wdot * slope
-        d_q[w_dofs, k] = d_flank_d_theta
-        d_v[w_dofs, k] = d_flank_d_speed
-        d_q[k, w_dofs] = -slope * d_w
-        d_v[k, w_dofs] = -slope * d_wdot
-        d_q[k, k] = -curvature * float(np.sum(flank)) - slope * float(np.sum(d_flank_d_theta))
-        d_v[k, k] = -slope * float(np.sum(d_flank_d_speed)) + self.torque_slope
-
-    def powers(self, flank: np.ndarray, w_rates: np.ndarray, groove_speed: float, q, v) -> dict[str, float]:
-        """Motor power and the net power of the flank contact on pin and cam [W].
-
-        The net flank power ``sum F_i (w_i' - s')`` is minus the rate of the
-        flank springs' stored energy and their damping: small against the
-        motor power (the flank deflections are microns).
-        """
-        speed = float(v[self.index])
-        return {
-            "motor": float(self.torque(speed)) * speed,
-            "flank_contact": float(flank @ w_rates) - float(np.sum(flank)) * groove_speed,
-        }
 
 
 def cam_drive(case, law, index: int):

@@ -136,12 +136,6 @@ class DisengagementStage:
         u = (q[0] - self.neutral) / self.detent_half_width
         return (-_DETENT_SHAPE * self.detent_force * u * maximum(1.0 - u * u, 0.0),)
 
-    def detent_slope(self, position: float) -> float:
-        """``dF/dx_s`` of :meth:`detent_law` [N/m]."""
-        u = (position - self.neutral) / self.detent_half_width
-        inside = abs(u) < 1.0
-        return -_DETENT_SHAPE * self.detent_force / self.detent_half_width * (1.0 - 3.0 * u * u) * inside
-
 
 class BackTaperSleeve:
     """The sleeve end of a disengaging stroke: engaged back-tapered dog teeth, then the neutral detent.
@@ -172,46 +166,33 @@ class BackTaperSleeve:
         """No coordinate of its own."""
 
     def compiled_forces(self) -> tuple:
-        """The detent as a compiled force of the neutral travel when the flanks are compiled (else Python)."""
-        if not self.parts.compiled_flanks:
-            return ()
+        """The detent as a compiled force of the neutral travel."""
         return (CompiledForce((self.parts.xs,), self.stage.detent_law, ("neutral_travel",), "detent"),)
 
-    def _python_detent(self, phase: str) -> bool:
-        return phase == "neutral_travel" and not self.parts.compiled_flanks
-
     def applies_forces(self, phase: str) -> bool:
-        """The flank force while pulling out, the detent in neutral unless compiled; nothing while held."""
-        return phase == "pulling_out" or self._python_detent(phase)
+        """The flank force while pulling out; nothing while held or in neutral (the detent is compiled)."""
+        return phase == "pulling_out"
 
     def phase_laws(self, phase: str):
         """None: the pull-out force is a Python force, the detent a compiled force of its own."""
         return None
 
-    def _sleeve_force(self, phase, t, position):
-        if phase == "pulling_out":
-            return -self.stage.pull_out_force(t)
-        if self._python_detent(phase):
-            return float(self.stage.detent_law((position,), None)[0])
-        return 0.0
+    def _sleeve_force(self, phase, t):
+        return -self.stage.pull_out_force(t) if phase == "pulling_out" else 0.0
 
     def force(self, phase: str, t: float, q, v) -> np.ndarray:
         total = np.zeros(self.parts.size)
-        total[self.parts.xs] = self._sleeve_force(phase, t, q[self.parts.xs])
+        total[self.parts.xs] = self._sleeve_force(phase, t)
         return total
 
     def add_jacobian(self, phase: str, t: float, q, v, d_q, d_v):
-        if self._python_detent(phase):
-            xs = self.parts.xs
-            d_q[xs, xs] += self.stage.detent_slope(float(q[xs]))
+        """Nothing: the pull-out force depends on time only."""
 
     def powers(self, phase: str, t: float, q, v) -> dict[str, float]:
-        """Work rates of the loaded flanks (``back_taper_flanks``) and of a Python detent [W]."""
-        xs = self.parts.xs
-        power = self._sleeve_force(phase, t, q[xs]) * float(v[xs])
-        if phase == "pulling_out":
-            return {"back_taper_flanks": power}
-        return {"detent": power} if self._python_detent(phase) else {}
+        """Work rate of the loaded flanks while pulling out (``back_taper_flanks``) [W]."""
+        if phase != "pulling_out":
+            return {}
+        return {"back_taper_flanks": self._sleeve_force(phase, t) * float(v[self.parts.xs])}
 
     def cone_torque_on_gear(self, phase: str, t: float, q, v) -> float:
         """No cone in this stroke."""

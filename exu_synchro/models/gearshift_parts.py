@@ -11,11 +11,13 @@ The barrel cam turns at constant speed (``s(t) = h(omega t)``) or is driven
 by a DC motor through its inertia; the groove centre ``s = h(theta)`` (a
 :mod:`cam_fem.motion_laws` law) pushes the pin nodes through the flank law of
 :class:`cam_fem.pin.PinModel` (linear secant or Hertz line contact, two flanks
-with backlash, Kelvin-Voigt damping). The linear law is declared as
+with backlash, Kelvin-Voigt damping), declared as
 :class:`~exu_synchro.models.phases.GuideContacts` (the Exudyn adapter runs it
-and the groove motion in C++; its damper is not cut off when a node leaves a
-flank fast, Exudyn's limit-stop law, so the pin law is built with
-``tension_cutoff=False`` for the post-processing), for every groove law,
+and the groove motion in C++). The linear law runs on Exudyn's limit stops,
+whose damper is not cut off when a node leaves a flank fast, so the pin law is
+built with ``tension_cutoff=False`` for the post-processing; the Hertz line
+law, with its tension cutoff, on one compiled connector per node
+(:mod:`~exu_synchro.models.contact_laws`). Both run for every groove law,
 the constant-speed one with its velocity steps at the rise ends included: the
 step strikes the pin, which then rattles in the backlash, and the limit stops,
 with their Jacobian refreshed at a contact change
@@ -26,7 +28,7 @@ constant-speed shifts within 5e-5 on times and peak pin force, the same
 strikes, energy balances below 1e-5 (docs/gearshift.md). With a
 motor-driven cam the guide contacts take the cam angle as their driver (the
 groove follows ``h(theta)`` and the flanks react on the cam) and the motor's
-torque line is a compiled force. The Hertz line law stays a Python force. The
+torque line is a compiled force. The
 pin root is tied to the sleeve by the lumped axial spring-damper of the
 beam/fork and held in rotation by its torsional spring.
 
@@ -45,11 +47,13 @@ import math
 import numpy as np
 
 from cam_fem import hertz, motion_laws
+from cam_fem.flank_laws import HertzLineFlankLaw
 from cam_fem.pin import PinModel, PinSection
 
 from ..physics import dog_teeth
 from ..physics.gearbox import Gearbox
 from .cam_drive import cam_drive
+from .contact_laws import LineContactFlanks
 from .phases import GuideContacts
 
 __all__ = ["GearshiftParts", "force_phase"]
@@ -95,8 +99,6 @@ class GearshiftParts:
         self.law = motion_laws.by_name(
             case.cam.motion_law, case.cam.lift, case.cam.rise_angle, case.cam.law_coefficients
         )
-        #: the flanks run as compiled guide contacts (the linear law); the Hertz line law is a Python force
-        self.compiled_flanks = law == "linear"
         self.pin = PinModel(
             section,
             engaged,
@@ -109,7 +111,8 @@ class GearshiftParts:
             rayleigh_beta=pin_case.rayleigh_beta,
             line_radius=section.radius,
             e_star=self.e_star,
-            tension_cutoff=not self.compiled_flanks,
+            # the limit stops' damper pulls a node leaving its flank fast; the Hertz law's does not
+            tension_cutoff=law != "linear",
         )
         self.n_pin = self.pin.n_dof
         #: the pin DOF the fork holds (``w`` of node 0)
@@ -169,11 +172,13 @@ class GearshiftParts:
         return self.cam.groove(t, q, v)
 
     def flank_contacts(self) -> tuple:
-        """The flanks as guide contacts of the engaged ``w`` DOFs (empty when they are a Python force)."""
-        if not self.compiled_flanks:
-            return ()
+        """The flanks as guide contacts of the engaged ``w`` DOFs: linear (Exudyn's limit stops) or the Hertz line
+        law (:mod:`~exu_synchro.models.contact_laws`, compiled connectors)."""
         nodes = self.pin.engaged_nodes
         stiffness = self.pin.foundation_stiffness[nodes]
+        law = None
+        if isinstance(self.pin.law, HertzLineFlankLaw):
+            law = LineContactFlanks(self.pin.law, tuple(self.pin.fractions[nodes]), self.pin.foundation_damping_time)
         return (
             GuideContacts(
                 tuple(int(self.pin.dof_index(int(node), "w")) for node in nodes),
@@ -184,13 +189,13 @@ class GearshiftParts:
                 # a motor-driven cam takes the flank reaction: the contacts' work is then their net loss
                 name="flanks" if self.cam.guide_driver is None else "flank_contact",
                 driver=self.cam.guide_driver,
+                law=law,
             ),
         )
 
     def compiled_cam_forces(self, phases) -> tuple:
-        """The cam drive's own compiled forces (a motor's torque line) in ``phases``, when the flanks are compiled;
-        with the Python flank law the drive's torque is part of that force (:meth:`force`)."""
-        return self.cam.compiled_forces(phases) if self.compiled_flanks else ()
+        """The cam drive's own compiled forces (a motor's torque line) in ``phases``."""
+        return self.cam.compiled_forces(phases)
 
     # -- matrices --------------------------------------------------------------
     def matrices(self):
@@ -226,11 +231,6 @@ class GearshiftParts:
         """The beam/fork spring-damper force from the pin-root and sleeve positions and rates (any medium)."""
         return self.k_fork * (root - sleeve) + self.c_fork * (root_rate - sleeve_rate)
 
-    def flank_force(self, t, q, v) -> np.ndarray:
-        """Net flank forces on the pin DOFs (``w`` rows; zero on the rotations)."""
-        groove, groove_speed = self.groove(t, q, v)
-        return self.pin.flank_force_vector(q[: self.n_pin], groove, v[: self.n_pin], groove_speed)
-
     def tooth_contact_forces(self, q, v, marks):
         """Kelvin-Voigt normal forces [N] on the (right, left) flanks, and their normal rates."""
         if marks is None or marks.tooth_offset is None:
@@ -248,10 +248,6 @@ class GearshiftParts:
     def force(self, phase: str, t: float, q, v, marks=None) -> np.ndarray:
         """Applied generalized force in the engine ``phase`` (meshing sub-phases: ``"III"``)."""
         total = self.synchronizer.force(phase, t, q, v)
-        if not self.compiled_flanks:
-            flank = self.flank_force(t, q, v)
-            total[: self.n_pin] += flank
-            self.cam.add_reaction(total, flank[self.pin.w_dofs], q, v)
         if phase == "III" and self.compliant_teeth:
             cos_beta = math.cos(self.teeth.flank_angle_rad)
             forces, _ = self.tooth_contact_forces(q, v, marks)
@@ -260,19 +256,10 @@ class GearshiftParts:
         return total
 
     def jacobian(self, phase: str, t: float, q, v, marks=None):
-        """Derivatives ``(dQ/dq, dQ/dv)`` of :meth:`force` (flank tangents, synchronizer, teeth)."""
+        """Derivatives ``(dQ/dq, dQ/dv)`` of :meth:`force` (synchronizer, teeth)."""
         n = self.size
         d_q = np.zeros((n, n))
         d_v = np.zeros((n, n))
-        if not self.compiled_flanks:
-            groove, groove_speed = self.groove(t, q, v)
-            drive, back, (d_w, d_wdot) = self.pin.flank_forces(
-                q[: self.n_pin], groove, v[: self.n_pin], groove_speed, with_tangent=True
-            )
-            w = self.pin.w_dofs
-            d_q[w, w] = d_w
-            d_v[w, w] = d_wdot
-            self.cam.add_jacobian(d_q, d_v, w, drive - back, d_w, d_wdot, q, v)
         self.synchronizer.add_jacobian(phase, t, q, v, d_q, d_v)
         if phase == "III" and self.compliant_teeth:
             cos_squared = math.cos(self.teeth.flank_angle_rad) ** 2
@@ -285,14 +272,8 @@ class GearshiftParts:
         return d_q, d_v
 
     def powers(self, phase: str, t: float, q, v, marks=None) -> dict[str, float]:
-        """Power of the cam drive (:meth:`~exu_synchro.models.cam_drive.ConstantSpeedCam.powers`) when the
-        flanks are a Python force, of the synchronizer and of compliant teeth [W]."""
+        """Power of the synchronizer and of compliant teeth [W] (the flanks' is the guide contacts')."""
         powers = self.synchronizer.powers(phase, t, q, v)
-        if not self.compiled_flanks:
-            groove, groove_speed = self.groove(t, q, v)
-            w = self.pin.w_dofs
-            flank = self.pin.flank_force_vector(q[: self.n_pin], groove, v[: self.n_pin], groove_speed)[w]
-            powers.update(self.cam.powers(flank, v[w], groove_speed, q, v))
         if phase == "III" and self.compliant_teeth:
             forces, rates = self.tooth_contact_forces(q, v, marks)
             powers["dog_teeth"] = -float(sum(f * r for f, r in zip(forces, rates)))
@@ -300,11 +281,7 @@ class GearshiftParts:
 
     def applies_forces(self, phase: str) -> bool:
         """Whether :meth:`force` has anything to add in ``phase`` besides the compiled flanks and cone."""
-        return (
-            self.synchronizer.applies_forces(phase)
-            or not self.compiled_flanks
-            or (phase == "III" and self.compliant_teeth)
-        )
+        return self.synchronizer.applies_forces(phase) or (phase == "III" and self.compliant_teeth)
 
     def phase_laws(self, marks):
         """``(force_function, jacobian_function)``: phase name -> the phase's Python law, or ``None``
@@ -313,7 +290,7 @@ class GearshiftParts:
         def force_function(phase):
             if not self.applies_forces(phase):
                 return None
-            if self.compiled_flanks and not self.compliant_teeth:
+            if not self.compliant_teeth:
                 # the synchronizer's laws are the phase's whole force: pair laws the Exudyn path compiles
                 laws = self.synchronizer.phase_laws(force_phase(phase))
                 if laws is not None:
@@ -328,7 +305,7 @@ class GearshiftParts:
     @property
     def stacked_power_terms(self) -> bool:
         """Whether :meth:`powers` takes stacked samples: only the synchronizer's term is left."""
-        return self.compiled_flanks and not self.compliant_teeth and self.synchronizer.stacked_laws
+        return not self.compliant_teeth and self.synchronizer.stacked_laws
 
     # -- dog teeth ---------------------------------------------------------------
     def tooth_penetrations(self, q, marks) -> tuple:

@@ -100,13 +100,11 @@ class LockupSynchronizer:
         return self.cone_law([q[i] for i in coordinates], [v[i] for i in coordinates])[2]
 
     def compiled_forces(self) -> tuple:
-        """The cone torque as a compiled force of phase II when the flanks are compiled too (else a Python force)."""
-        if not self.parts.compiled_flanks:
-            return ()
+        """The cone torque as a compiled force of phase II."""
         return (CompiledForce((self.parts.root, self.parts.xs, self.psi), self.cone_law, ("II",), "cone"),)
 
     def applies_forces(self, phase: str) -> bool:
-        """Nothing of its own for Python: the cone is compiled whenever the flanks are."""
+        """Nothing of its own for Python: the cone is compiled."""
         return False
 
     def phase_laws(self, phase: str):

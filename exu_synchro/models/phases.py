@@ -95,12 +95,20 @@ class GuideContacts:
     both sides: their power is ``sum_i Q_i (x_i' - s')``, minus the rate of
     the flank springs' energy and the flank damping.
 
+    With a ``law`` the flanks are nonlinear instead: with the penetration
+    ``p_i = |r_i| - c/2`` into the flank on the side of ``r_i`` and its rate
+    ``p_i' = sign(r_i) r_i'``, ``Q_i = -sign(r_i) F_i(p_i, p_i')`` with the
+    law's force ``F_i`` (:class:`~exu_synchro.models.contact_laws.LineContactFlanks`),
+    written once for numpy and for compiling (the Exudyn adapter: one
+    spring-damper connector with a compiled force per contact).
+
     Parameters
     ----------
     coordinates : tuple of int
         Indices of the contacting coordinates.
     stiffness, damping : tuple of float
-        ``k_i`` [N/m] and ``d_i`` [N s/m] per contact.
+        ``k_i`` [N/m] and ``d_i`` [N s/m] per contact (with a ``law``: its
+        secant stiffness and damping, for scaling only).
     backlash : float
         Clearance ``c`` [m] between the flanks (>= 0).
     motion : GuideMotion
@@ -110,6 +118,8 @@ class GuideContacts:
         Key of the contacts' power in the energy bookkeeping.
     driver : int, optional
         Index of the coordinate that moves the guide (``None``: time does).
+    law : LineContactFlanks, optional
+        A nonlinear flank law (``None``: the linear one above).
     """
 
     coordinates: tuple
@@ -119,6 +129,7 @@ class GuideContacts:
     motion: GuideMotion
     name: str = "guide"
     driver: int | None = None
+    law: object | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "_index", np.asarray(self.coordinates, dtype=int))
@@ -147,23 +158,41 @@ class GuideContacts:
             s, s_dot = np.asarray(s)[..., None], np.asarray(s_dot)[..., None]
         return np.asarray(q)[..., self._index] - s, np.asarray(v)[..., self._index] - s_dot
 
-    def _contact(self, t, q, v):
-        """Which contacts touch, and their forces (the part every evaluation needs)."""
-        gap, rate = self.relative(t, q, v)
+    def _linear_contact(self, gap, rate):
+        """Which contacts touch, and their forces, on the linear flanks."""
         half = 0.5 * self.backlash
         upper = gap > half
         touching = upper | (gap < -half)
         force = -(self._k * (gap - np.where(upper, half, -half)) + self._d * rate) * touching
         return touching, force
 
+    def _force(self, t, q, v):
+        """The forces ``Q_i`` (the part every evaluation needs)."""
+        gap, rate = self.relative(t, q, v)
+        if self.law is not None:
+            side = np.sign(gap)
+            return -side * self.law.force(np.abs(gap) - 0.5 * self.backlash, side * rate)
+        return self._linear_contact(gap, rate)[1]
+
+    def compiled_force(self, contact: int, gap, rate, ops):
+        """``Q_i`` of the nonlinear ``law`` on contact ``contact`` from ``r_i``, ``r_i'`` in the medium of ``ops``."""
+        side = ops.sign(gap)
+        return -side * self.law.force(ops.abs(gap) - 0.5 * self.backlash, side * rate, ops, contact)
+
     def forces(self, t, q, v):
         """Forces ``Q_i`` on the contact coordinates and their derivatives ``dQ_i/dx_i``, ``dQ_i/dx_i'``."""
-        touching, force = self._contact(t, q, v)
+        if self.law is not None:
+            gap, rate = self.relative(t, q, v)
+            side = np.sign(gap)
+            force, by_depth, by_rate = self.law.force_and_derivatives(np.abs(gap) - 0.5 * self.backlash, side * rate)
+            # dp/dx = sign(r), dp'/dx' = sign(r): Q = -sign(r) F gives dQ/dx = -F_p, dQ/dx' = -F_p'
+            return -side * force, -by_depth, -by_rate
+        touching, force = self._linear_contact(*self.relative(t, q, v))
         return force, -self._k * touching, -self._d * touching
 
     def add_force(self, t, q, v, total: np.ndarray) -> np.ndarray:
         """Add the generalized contact forces (and a driver's reaction) to ``total`` (length n) and return it."""
-        force = self._contact(t, q, v)[1]
+        force = self._force(t, q, v)
         total[self._index] += force
         if self.driver is not None:
             total[self.driver] -= self.motion(float(q[self.driver]))[1] * float(np.sum(force))
@@ -199,7 +228,7 @@ class GuideContacts:
 
     def power(self, t, q, v):
         """Power [W] of the flanks on the coordinates, a driver's included (one value per state of a stack)."""
-        force = self._contact(t, q, v)[1]
+        force = self._force(t, q, v)
         power = np.sum(force * np.asarray(v)[..., self._index], axis=-1)
         if self.driver is None:
             return power

@@ -77,3 +77,36 @@ def assert_tangents_match_central_differences(law):
     _, ktm = law.force_and_tangent(d - 1e-11)
     assert curv[1:] == pytest.approx(((ktp - ktm) / 2e-11)[1:], rel=1e-4)
     return curv
+
+
+@pytest.mark.parametrize(
+    "length, radius, up_to, tolerance",
+    [
+        (L_ENG, D.pin_radius, 1e5, 2e-11),  # the default pin, to a hundred times its synchronization load
+        (0.02, 3e-3, 1e6, 1e-11),  # a long thin pin
+        (4e-3, 8e-3, None, 1e-8),  # a short thick one, to a tenth of its cap load
+    ],
+)
+def test_line_law_closed_form_is_the_converged_inverse(length, radius, up_to, tolerance):
+    """The fixed-step closed form (what the compiled contacts evaluate) against the converged inverse.
+
+    Load and tangent within ``tolerance`` relative (measured: 8e-12, 1e-12, 4e-9) up to the load ``up_to``; within
+    1e-5 (measured 3.6e-6 and 6.7e-6) up to the cap, where the fixed-point map contracts slowest; the same linear
+    continuation beyond it; the curvature as ``tangent_derivative``.
+    """
+    law = flank_laws.HertzLineFlankLaw(length, radius, E_STAR, np.ones(1))  # the whole contact
+    cap_load = law.load(law._delta_cap * (1.0 - 1e-12))[0]
+    loads = np.logspace(-6, np.log10(cap_load), 3000)
+    delta = hertz.approach_line(loads, length, radius, E_STAR)
+    closed_load, closed_tangent, closed_curvature = law.closed_form(delta, curvature=True)
+    exact = law.load(delta)
+    exact_tangent = law.force_and_tangent(delta)[1]
+    load_error, tangent_error = np.abs(closed_load / exact - 1), np.abs(closed_tangent / exact_tangent - 1)
+    within = loads <= (up_to or 0.1 * cap_load)
+    assert load_error[within].max() < tolerance and tangent_error[within].max() < tolerance
+    assert load_error.max() < 1e-5 and tangent_error.max() < 1e-5
+    assert closed_curvature[within] == pytest.approx(law.tangent_derivative(delta[within]), rel=10 * tolerance)
+    beyond = law._delta_cap * np.array([1.5, 10.0])
+    continued, continued_tangent = law.closed_form(beyond)
+    assert continued == pytest.approx(law.load(beyond), rel=1e-12)
+    assert continued_tangent == pytest.approx(law.force_and_tangent(beyond)[1], rel=1e-12)

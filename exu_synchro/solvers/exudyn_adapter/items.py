@@ -2,7 +2,8 @@
 
 :class:`ItemBuilder` is the half of :class:`~exu_synchro.solvers.exudyn_adapter.system.ExudynSystem` that adds
 items: a guide coordinate per :class:`~exu_synchro.models.phases.GuideContacts` (on a compiled motion in time,
-or tied to its driver coordinate) with one limit-stop connector per contact, a connector on a massless copy
+or tied to its driver coordinate) with one limit-stop connector per contact (a spring-damper with the compiled
+law when the contacts have a nonlinear one), a connector on a massless copy
 per :class:`~exu_synchro.models.phases.CompiledForce`, and a phase's
 :class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled into the body's force function.
 """
@@ -44,7 +45,7 @@ COMPILED_BODY_SIZE = 6
 
 #: modified Newton's Jacobian refresh threshold with guide contacts: Exudyn's 0.5 keeps a Jacobian from before a
 #: limit stop changed its contact state (measured: 8 iterations at a contraction of 0.18 per step after a pin node
-#: met a flank); the Python flank law keeps Exudyn's default, with which its results were validated
+#: met a flank; the compiled Hertz connectors use it too); models without guide contacts keep Exudyn's default
 _GUIDE_CONTACT_JACOBIAN_REFRESH = 0.1
 
 
@@ -73,6 +74,16 @@ def simulation_settings(settings: SolverSettings, end_time: float, steps: int, g
     return simulation
 
 
+def _contact_spring_force(contacts, contact: int):
+    """The spring force of contact ``contact``'s connector: minus its ``Q_i`` (the connector applies minus its
+    spring force to its second marker, the contact coordinate; its displacement and velocity are ``r_i``, ``r_i'``)."""
+
+    def spring_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        return -contacts.compiled_force(contact, displacement, velocity, _SYMBOLIC_OPS)
+
+    return spring_force
+
+
 class ItemBuilder:
     """Adds the items of a model's guides, compiled forces and compiled phase laws to ``self.mbs``.
 
@@ -82,12 +93,34 @@ class ItemBuilder:
     """
 
     def _add_guide(self, contacts, ground_coordinate, ground_coordinates):
-        """Guide coordinate on the guide motion and one limit-stop connector per contact."""
-        mbs = self.mbs
+        """Guide coordinate on the guide motion and one connector per contact (limit stops, or the compiled law)."""
         if contacts.driver is None:
             guide_marker = self._add_timed_guide(contacts, ground_coordinate)
         else:
             guide_marker = self._add_driven_guide(contacts, ground_coordinates)
+        if contacts.law is None:
+            self._add_limit_stops(contacts, guide_marker)
+        else:
+            self._add_law_contacts(contacts, guide_marker)
+
+    def _add_law_contacts(self, contacts, guide_marker):
+        """One coordinate spring-damper per contact whose force is the contacts' nonlinear law, compiled."""
+        mbs = self.mbs
+        for contact, coordinate in enumerate(contacts.coordinates):
+            connector = mbs.AddObject(
+                items.ObjectConnectorCoordinateSpringDamper(
+                    markerNumbers=[guide_marker, self._body_coordinate_marker(int(coordinate))]
+                )
+            )
+            function = CreateSymbolicUserFunction(
+                mbs, _contact_spring_force(contacts, contact), "springForceUserFunction", connector
+            )
+            mbs.SetObjectParameter(connector, "springForceUserFunction", function)
+            self._symbolic_functions.append(function)
+
+    def _add_limit_stops(self, contacts, guide_marker):
+        """One limit-stop connector per contact of the linear flanks."""
+        mbs = self.mbs
         gaps, _ = contacts.relative(0.0, self.model.initial_positions, self.model.initial_velocities)
         half = 0.5 * contacts.backlash
         for coordinate, stiffness, damping, gap in zip(

@@ -82,23 +82,13 @@ def test_motor_work_goes_to_cam_inertia_and_groove(motor_result, case_data):
 
 
 def _flank_laws(case_data, foundation):
-    """``(force, jacobian)`` of the flanks on a motor-driven cam, functions of ``(t, q, v)``.
-
-    The linear law: the guide contacts driven by the cam angle (what both integrators run); the Hertz line
-    law: the Python flank law of phase II with the cam's reaction (:meth:`MotorDrivenCam.add_jacobian`).
-    """
+    """``(cam, force, jacobian)`` of the flanks on a motor-driven cam, functions of ``(t, q, v)``: the guide contacts
+    driven by the cam angle (what both integrators run), with the linear or the Hertz line law."""
     data = case_data(MOTOR)
     data["pin"]["foundation"] = foundation
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # provenance warnings are tested elsewhere
         case = parse_case(data)
-    if foundation == "hertz_line":
-        parts = gearshift_parts(case)
-        return (
-            parts.cam.index,
-            (lambda t, q, v: parts.force("II", t, q, v)),
-            (lambda t, q, v: parts.jacobian("II", t, q, v)),
-        )
     (contacts,) = build_gearshift_model(case).contacts
 
     def jacobian(t, q, v):
@@ -113,9 +103,9 @@ def _flank_laws(case_data, foundation):
 def test_analytic_jacobian_matches_finite_differences(motor_result, case_data, foundation):
     """dQ/dq and dQ/dv of the flanks on the pin and the cam (pin loaded on the drive flank) by central differences.
 
-    Exudyn (the Python law's) and RADAU5 use the analytic Jacobian; the cam row and column couple the cam angle
-    with the pin. Steps: 1e-10 m / 1e-8 rad and 1e-7 m/s / 1e-5 rad/s (the flank laws are smooth away from their
-    contact edges: every engaged node is either well loaded or well off the flank here).
+    RADAU5 uses the analytic Jacobian (Exudyn differentiates its connectors itself); the cam row and column couple
+    the cam angle with the pin. Steps: 1e-10 m / 1e-8 rad and 1e-7 m/s / 1e-5 rad/s (the flank laws are smooth away
+    from their contact edges: every engaged node is either well loaded or well off the flank here).
     """
     cam, force, jacobian = _flank_laws(case_data, foundation)
     phases = motor_result["engine_phase"]

@@ -67,6 +67,27 @@ def test_radau_reference_agrees(exudyn_results, name):
         )
 
 
+@pytest.mark.parametrize("name", ["robotized_2to3_cycloidal", "robotized_2to3_harmonic"])
+def test_the_compiled_hertz_line_flanks_meet_radau(name):
+    """The Hertz line law on Exudyn's compiled connectors against RADAU5 (numpy, the same closed form).
+
+    Closer than the gate above: times and peak pin force within 1e-4 (measured 2026-12-24 on 2->3 cycloidal:
+    4.3e-5 on the synchronization time, 1.9e-5 on the peak pin force; the former Python flank law on Exudyn:
+    5.5e-5 and 2.0e-5), the same phases and strikes, both balances closed. The harmonic groove's strikes need
+    the tighter Newton tolerance of ``exudyn_settings`` (at the other gearshifts' 1e-6: peak pin force 1251 N
+    against 1057 N).
+    """
+    case = data(name)
+    case["pin"]["foundation"] = "hertz_line"
+    fast, reference = run(case), run(case, "radau")
+    assert fast.history.stats.force_calls == 0  # no Python force in any phase
+    assert [p.name for p in fast.phases] == [p.name for p in reference.phases]
+    assert len(fast.metrics["impacts"]) == len(reference.metrics["impacts"])
+    for key in ("shift_time", "synchronization_time", "peak_pin_force"):
+        assert fast.metrics[key] == pytest.approx(reference.metrics[key], rel=1e-4), key
+    assert max(fast.metrics["energy_balance_error"], reference.metrics["energy_balance_error"]) < 1e-3
+
+
 def test_strike_obeys_the_rebound_law(exudyn_results):
     """First dog-teeth strike against seed eqs. 22-23, from the model's own histories.
 

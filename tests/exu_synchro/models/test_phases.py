@@ -10,9 +10,10 @@ import warnings
 import numpy as np
 import pytest
 
-from cam_fem import motion_laws
+from cam_fem import hertz, motion_laws
 from cam_fem.pin import PinModel, PinSection
 from exu_synchro.cases import parse_case
+from exu_synchro.models.contact_laws import LineContactFlanks
 from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts
 from exu_synchro.models.phases import Event, GuideContacts, Phase, PhaseModel
 from exu_synchro.solvers import SolverSettings, integrate
@@ -26,8 +27,8 @@ def steady_guide(t, ops=None):
     return CENTRE + SPEED * t, SPEED + 0.0 * t, 0.0 * t
 
 
-def one_coordinate_model(x, v, motion=steady_guide, end_time=1.0, events=()):
-    contacts = GuideContacts((0,), (STIFFNESS,), (DAMPING,), BACKLASH, motion)
+def one_coordinate_model(x, v, motion=steady_guide, end_time=1.0, events=(), law=None):
+    contacts = GuideContacts((0,), (STIFFNESS,), (DAMPING,), BACKLASH, motion, law=law)
     phases = {"run": Phase("run", (), None, events or (Event("never", lambda s: -1.0, None),))}
     return PhaseModel(["x"], [[MASS]], [x], [v], {}, phases, "run", end_time, contacts=(contacts,))
 
@@ -58,6 +59,89 @@ def test_exudyn_limit_stops_compute_the_guide_contact_law(offset, velocity):
         limit = math.copysign(BACKLASH / 2, gap)
         assert python_force == pytest.approx(-(STIFFNESS * (gap - limit) + DAMPING * rate), rel=1e-12)
     else:
+        assert python_force == 0.0
+
+
+def _hertz_pin():
+    """A pin on the Hertz line law (cam_fem, with its tension cutoff) and its flanks as guide contacts."""
+    pin = PinModel(
+        PinSection(radius=4.5e-3),
+        9e-3,
+        n_elements=8,
+        foundation_modulus=5e10,
+        backlash=2e-5,
+        law="hertz_line",
+        line_radius=4.5e-3,
+        e_star=hertz.effective_modulus(210e9, 0.3, 210e9, 0.3),
+    )
+    law = LineContactFlanks(pin.law, tuple(pin.fractions), pin.foundation_damping_time)
+    contacts = GuideContacts(
+        tuple(pin.w_dofs),
+        tuple(pin.foundation_stiffness),
+        tuple(pin.foundation_damping),
+        pin.backlash,
+        steady_guide,
+        law=law,
+    )
+    return pin, contacts
+
+
+def _random_pin_states(pin, rng, count):
+    """``count`` states of ``pin`` about the guide at t = 0.01 s: nodes free, on either flank, fast in and out."""
+    s, s_dot, _ = steady_guide(0.01)
+    for _ in range(count):
+        u = np.zeros(pin.n_dof)
+        v = np.zeros(pin.n_dof)
+        u[pin.w_dofs] = s + rng.uniform(-2e-5, 2e-5, pin.n_nodes)
+        v[pin.w_dofs] = s_dot + rng.uniform(-20.0, 20.0, pin.n_nodes)
+        yield s, s_dot, u, v
+
+
+def test_the_hertz_guide_law_is_the_pin_law():
+    """The guide contacts on the Hertz line law equal cam_fem's pin flank forces (its converged inverse, tension
+    cut off) within 1e-10: the closed form's error at these loads (1e-11, cam_fem's tests) and round-off."""
+    pin, contacts = _hertz_pin()
+    cut_off = 0
+    for s, s_dot, u, v in _random_pin_states(pin, np.random.default_rng(5), 200):
+        drive, back = pin.flank_forces(u, s, v, s_dot)
+        assert contacts.forces(0.01, u, v)[0] == pytest.approx(drive - back, rel=1e-10, abs=1e-9)
+        penetrating = (pin.penetrations(u, s)[0] > 0.0) | (pin.penetrations(u, s)[1] > 0.0)
+        cut_off += int(np.sum(penetrating & (drive == 0.0) & (back == 0.0)))
+    assert cut_off > 0  # the states cover nodes leaving a flank fast, whose damper would pull
+
+
+def test_the_hertz_guide_law_derivatives_are_its_central_differences():
+    """dQ/dx and dQ/dx' of the Hertz guide contacts against central differences (steps 1e-12 m, 1e-6 m/s; rel
+    1e-5: truncation and round-off), on nodes away from the contact and cutoff edges."""
+    pin, contacts = _hertz_pin()
+    half = 0.5 * pin.backlash
+    checked = 0
+    for s, _, u, v in _random_pin_states(pin, np.random.default_rng(8), 20):
+        force, by_position, by_rate = contacts.forces(0.01, u, v)
+        for position_step, rate_step, analytic in ((1e-12, 0.0, by_position), (0.0, 1e-6, by_rate)):
+            shifted = [
+                contacts.forces(0.01, u + sign * position_step * (u != 0), v + sign * rate_step * (v != 0))[0]
+                for sign in (1.0, -1.0)
+            ]
+            numeric = (shifted[0] - shifted[1]) / (2.0 * (position_step + rate_step))
+            gap = np.abs(u[pin.w_dofs] - s) - half
+            clear = (np.abs(gap) > 1e-9) & (np.abs(force) > 1e-3)
+            assert analytic[clear] == pytest.approx(numeric[clear], rel=1e-5)
+            checked += int(np.sum(clear))
+    assert checked > 100
+
+
+@pytest.mark.parametrize("offset, velocity", STATES)
+def test_exudyn_computes_the_compiled_hertz_contact_law(offset, velocity):
+    """The right-hand side Exudyn assembles from a compiled Hertz-law connector is GuideContacts.forces."""
+    pin, contacts = _hertz_pin()
+    model = one_coordinate_model(CENTRE + offset, velocity, law=contacts.law)
+    exudyn_force = ExudynSystem(model, SolverSettings()).generalized_forces()[0]
+    python_force = model.contacts[0].forces(0.0, model.initial_positions, model.initial_velocities)[0][0]
+    assert exudyn_force == pytest.approx(python_force, rel=1e-12, abs=1e-9)
+    # pushes back out of a flank, never pulls (the tension cutoff), nothing in the clearance
+    assert python_force * offset <= 0.0
+    if abs(offset) <= BACKLASH / 2:
         assert python_force == 0.0
 
 
@@ -233,16 +317,16 @@ def test_both_integrators_integrate_a_guide_driven_by_a_coordinate():
     [
         ("robotized_2to3_cycloidal", {}, ["cone"]),
         ("robotized_2to3_cycloidal", {("cam", "motion_law"): "constant_speed"}, ["cone"]),
-        ("robotized_2to3_cycloidal", {("pin", "foundation"): "hertz_line"}, None),
+        ("robotized_2to3_cycloidal", {("pin", "foundation"): "hertz_line"}, ["cone"]),
         ("robotized_2to3_cycloidal_motor", {}, ["cone", "motor"]),
-        ("robotized_2to3_cycloidal_motor", {("pin", "foundation"): "hertz_line"}, None),
+        ("robotized_2to3_cycloidal_motor", {("pin", "foundation"): "hertz_line"}, ["cone", "motor"]),
     ],
 )
 def test_which_laws_run_compiled(case_data, case_name, changes, compiled):
-    """With the linear flank law, whatever the groove law (the constant-speed one with its velocity steps too) and
-    the cam drive, the flanks are guide contacts (moved by the cam angle when a motor turns the cam), the cone
-    (phase II) and the motor's torque line (every phase) compiled forces: no phase calls Python. The Hertz line law
-    keeps the Python flank law (and cone, and the motor) in every phase.
+    """Whatever the flank law (linear on Exudyn's limit stops, the Hertz line law on compiled connectors), the groove
+    law (the constant-speed one with its velocity steps too) and the cam drive, the flanks are guide contacts (moved
+    by the cam angle when a motor turns the cam), the cone (phase II) and the motor's torque line (every phase)
+    compiled forces: no phase calls Python.
     """
 
     data = case_data(case_name)
@@ -251,15 +335,13 @@ def test_which_laws_run_compiled(case_data, case_name, changes, compiled):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         model = build_gearshift_model(parse_case(data))
-    assert bool(model.contacts) == (compiled is not None)
-    assert [force.name for force in model.compiled_forces] == (compiled or [])
+    (contacts,) = model.contacts
+    assert (contacts.law is None) == (data["pin"]["foundation"] == "linear")
+    assert [force.name for force in model.compiled_forces] == compiled
     for force in model.compiled_forces:
         assert force.phases == (("II",) if force.name == "cone" else tuple(model.phases))
-    if model.contacts:
-        motor = "motor" in (compiled or [])
-        assert model.contacts[0].driver == (model.size - 1 if motor else None)
-    with_python_force = sorted(name for name, phase in model.phases.items() if phase.force is not None)
-    assert with_python_force == ([] if compiled else sorted(model.phases))
+    assert contacts.driver == (model.size - 1 if "motor" in compiled else None)
+    assert [name for name, phase in model.phases.items() if phase.force is not None] == []
 
 
 # (w_root - x_s [m], w_root' - x_s' [m/s], psi' [rad/s]): pressing and sliding either way, in the
