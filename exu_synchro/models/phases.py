@@ -95,20 +95,15 @@ class GuideContacts:
     both sides: their power is ``sum_i Q_i (x_i' - s')``, minus the rate of
     the flank springs' energy and the flank damping.
 
-    With a ``law`` the flanks are nonlinear instead: with the penetration
-    ``p_i = |r_i| - c/2`` into the flank on the side of ``r_i`` and its rate
-    ``p_i' = sign(r_i) r_i'``, ``Q_i = -sign(r_i) F_i(p_i, p_i')`` with the
-    law's force ``F_i`` (:class:`~exu_synchro.models.contact_laws.LineContactFlanks`),
-    written once for numpy and for compiling (the Exudyn adapter: one
-    spring-damper connector with a compiled force per contact).
+    With a nonlinear ``law`` (:class:`~exu_synchro.models.contact_laws.LineContactFlanks`, written once for
+    numpy and for compiling), ``Q_i = -sign(r_i) F_i(p_i, p_i')`` with ``p_i = |r_i| - c/2``, ``p_i' = sign(r_i) r_i'``.
 
     Parameters
     ----------
     coordinates : tuple of int
         Indices of the contacting coordinates.
     stiffness, damping : tuple of float
-        ``k_i`` [N/m] and ``d_i`` [N s/m] per contact (with a ``law``: its
-        secant stiffness and damping, for scaling only).
+        ``k_i`` [N/m] and ``d_i`` [N s/m] per contact (with a ``law``: its secant ones, for scaling only).
     backlash : float
         Clearance ``c`` [m] between the flanks (>= 0).
     motion : GuideMotion
@@ -169,15 +164,12 @@ class GuideContacts:
     def _force(self, t, q, v):
         """The forces ``Q_i`` (the part every evaluation needs)."""
         gap, rate = self.relative(t, q, v)
-        if self.law is not None:
-            side = np.sign(gap)
-            return -side * self.law.force(np.abs(gap) - 0.5 * self.backlash, side * rate)
-        return self._linear_contact(gap, rate)[1]
+        return self._linear_contact(gap, rate)[1] if self.law is None else self.law_force(gap, rate)
 
-    def compiled_force(self, contact: int, gap, rate, ops):
-        """``Q_i`` of the nonlinear ``law`` on contact ``contact`` from ``r_i``, ``r_i'`` in the medium of ``ops``."""
-        side = ops.sign(gap)
-        return -side * self.law.force(ops.abs(gap) - 0.5 * self.backlash, side * rate, ops, contact)
+    def law_force(self, gap, rate, ops=None, contact=None):
+        """``Q_i`` of the nonlinear ``law`` from ``r_i``, ``r_i'``: numpy, or one ``contact``'s in a medium ``ops``."""
+        side, depth = (np.sign(gap), np.abs(gap)) if ops is None else (ops.sign(gap), ops.abs(gap))
+        return -side * self.law.force(depth - 0.5 * self.backlash, side * rate, ops, contact)
 
     def forces(self, t, q, v):
         """Forces ``Q_i`` on the contact coordinates and their derivatives ``dQ_i/dx_i``, ``dQ_i/dx_i'``."""

@@ -79,7 +79,7 @@ def _contact_spring_force(contacts, contact: int):
     spring force to its second marker, the contact coordinate; its displacement and velocity are ``r_i``, ``r_i'``)."""
 
     def spring_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-        return -contacts.compiled_force(contact, displacement, velocity, _SYMBOLIC_OPS)
+        return -contacts.law_force(displacement, velocity, _SYMBOLIC_OPS, contact)
 
     return spring_force
 
