@@ -71,7 +71,7 @@ class ConstantSpeedCam:
         return self.motion(t)[:2]
 
     def motion(self, t, ops=None):
-        """Groove centre ``(s, s', s'')`` at ``t``: a :data:`~exu_synchro.models.phases.GuideMotion`.
+        """Groove centre ``(s, s', s'')`` at ``t``: a :data:`~exu_synchro.models.guide_contacts.GuideMotion`.
 
         One formula for floats, arrays and compiled expressions (:class:`cam_fem.motion_laws.Operations`).
         """

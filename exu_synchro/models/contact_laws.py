@@ -1,4 +1,4 @@
-"""A nonlinear flank law for :class:`~exu_synchro.models.phases.GuideContacts`: the pin nodes on a Hertz line contact.
+"""A nonlinear flank law for :class:`~exu_synchro.models.guide_contacts.GuideContacts`: Hertz line contact.
 
 Per engaged pin node ``i`` with penetration ``d_i`` into the flank it touches
 and its rate ``d_i'``, the flank pushes with

@@ -12,7 +12,7 @@ by a DC motor through its inertia; the groove centre ``s = h(theta)`` (a
 :mod:`cam_fem.motion_laws` law) pushes the pin nodes through the flank law of
 :class:`cam_fem.pin.PinModel` (linear secant or Hertz line contact, two flanks
 with backlash, Kelvin-Voigt damping), declared as
-:class:`~exu_synchro.models.phases.GuideContacts` (the Exudyn adapter runs it
+:class:`~exu_synchro.models.guide_contacts.GuideContacts` (the Exudyn adapter runs it
 and the groove motion in C++). The linear law runs on Exudyn's limit stops,
 whose damper is not cut off when a node leaves a flank fast, so the pin law is
 built with ``tension_cutoff=False`` for the post-processing; the Hertz line
@@ -54,7 +54,7 @@ from ..physics import dog_teeth
 from ..physics.gearbox import Gearbox
 from .cam_drive import cam_drive
 from .contact_laws import LineContactFlanks
-from .phases import GuideContacts
+from .guide_contacts import GuideContacts
 
 __all__ = ["GearshiftParts", "force_phase"]
 

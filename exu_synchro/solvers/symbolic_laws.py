@@ -2,7 +2,7 @@
 
 The Exudyn adapter hands in Exudyn's ``symbolic`` module (it alone imports
 Exudyn); this module builds from it the namespace a law is written against
-(:data:`~exu_synchro.models.phases.GuideMotion`,
+(:data:`~exu_synchro.models.guide_contacts.GuideMotion`,
 :class:`~exu_synchro.models.phases.CompiledForce`,
 :class:`~exu_synchro.models.compiled_laws.PairLaw`) and records a phase's
 :class:`~exu_synchro.models.compiled_laws.PhaseLaws` as one vector expression

@@ -11,12 +11,13 @@
   (a ``NodeGenericODE2`` tied to them by ``CoordinateConstraint`` objects),
 - one ``CoordinateVectorConstraint`` per constraint of the catalogue, switched with ``activeConnector`` and driven
   through its ``offset``,
-- per :class:`~exu_synchro.models.phases.GuideContacts`: a guide coordinate (its own node) held on the guide motion
-  by a ``CoordinateConstraint`` whose offset is the motion compiled to a symbolic expression (a guide moved by a
+- per :class:`~exu_synchro.models.guide_contacts.GuideContacts`: a guide coordinate (its own node) held on the guide
+  motion by a ``CoordinateConstraint`` whose offset is the motion compiled to a symbolic expression (a guide moved by a
   driver coordinate: on a massless link node, tied to the driver by ``s = h(x)``, a nonlinear
   ``ObjectConnectorCoordinateVector`` whose law and Jacobian are small Python functions), and one
   ``CoordinateSpringDamperExt`` with limit stops at ``-/+ backlash/2`` per contact (its data node holds the contact
-  state, which Exudyn updates after each Newton solve and iterates on when it changed),
+  state, which Exudyn updates after each Newton solve and iterates on when it changed), or, for a nonlinear law
+  (the Hertz line contact), one ``CoordinateSpringDamper`` per contact whose spring force is the law compiled,
 - per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its coordinates (a ``NodePoint`` tied
   to them by ``CoordinateConstraint`` objects) and a ``CartesianSpringDamper`` on the copy whose spring force is the
   compiled law, active in the force's phases (a law on the 40-coordinate body could not be compiled).

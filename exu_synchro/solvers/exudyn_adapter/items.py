@@ -1,7 +1,7 @@
 """The Exudyn items a phase model is assembled from, and the solver settings (Exudyn is imported here).
 
 :class:`ItemBuilder` is the half of :class:`~exu_synchro.solvers.exudyn_adapter.system.ExudynSystem` that adds
-items: a guide coordinate per :class:`~exu_synchro.models.phases.GuideContacts` (on a compiled motion in time,
+items: a guide coordinate per :class:`~exu_synchro.models.guide_contacts.GuideContacts` (on a compiled motion in time,
 or tied to its driver coordinate) with one limit-stop connector per contact (a spring-damper with the compiled
 law when the contacts have a nonlinear one), a connector on a massless copy
 per :class:`~exu_synchro.models.phases.CompiledForce`, and a phase's

@@ -1,7 +1,7 @@
 """Guide contacts: Exudyn's compiled limit stops against the Python law, the compiled groove motion, both integrators.
 
 A coordinate ``x`` runs in a guide of clearance ``c`` moving with ``s(t)``; the
-flanks push with ``k`` and ``d`` while it penetrates them (phases.GuideContacts).
+flanks push with ``k`` and ``d`` while it penetrates them (guide_contacts.GuideContacts).
 """
 
 import math
@@ -15,7 +15,8 @@ from cam_fem.pin import PinModel, PinSection
 from exu_synchro.cases import parse_case
 from exu_synchro.models.contact_laws import LineContactFlanks
 from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts
-from exu_synchro.models.phases import Event, GuideContacts, Phase, PhaseModel
+from exu_synchro.models.guide_contacts import GuideContacts
+from exu_synchro.models.phases import Event, Phase, PhaseModel
 from exu_synchro.solvers import SolverSettings, integrate
 from exu_synchro.solvers.exudyn_adapter import ExudynSystem
 

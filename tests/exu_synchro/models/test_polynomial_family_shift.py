@@ -10,7 +10,8 @@ from cam_fem import motion_laws, polynomial_family
 from exu_synchro import simulate
 from exu_synchro.cases import parse_case, read_case_data
 from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts
-from exu_synchro.models.phases import Event, GuideContacts, Phase, PhaseModel
+from exu_synchro.models.guide_contacts import GuideContacts
+from exu_synchro.models.phases import Event, Phase, PhaseModel
 from exu_synchro.solvers import SolverSettings
 from exu_synchro.solvers.exudyn_adapter import ExudynSystem
 

@@ -12,7 +12,8 @@ import math
 import numpy as np
 import pytest
 
-from exu_synchro.models.phases import Event, GuideContacts, Phase, PhaseModel
+from exu_synchro.models.guide_contacts import GuideContacts
+from exu_synchro.models.phases import Event, Phase, PhaseModel
 from exu_synchro.solvers import SolverSettings, integrate
 
 MASS, STIFFNESS, BACKLASH, SPEED = 0.01, 1e6, 1e-4, 0.1
