@@ -67,13 +67,16 @@ def test_radau_reference_agrees(exudyn_results, name):
         )
 
 
-@pytest.mark.parametrize("name", ["robotized_2to3_cycloidal", "robotized_2to3_harmonic"])
+@pytest.mark.parametrize(
+    "name", ["robotized_2to3_cycloidal", "robotized_2to3_harmonic", "robotized_2to3_cycloidal_motor"]
+)
 def test_the_compiled_hertz_line_flanks_meet_radau(name):
     """The Hertz line law on Exudyn's compiled connectors against RADAU5 (numpy, the same closed form).
 
     Closer than the gate above: times and peak pin force within 1e-4 (measured 2026-12-24 on 2->3 cycloidal:
     4.3e-5 on the synchronization time, 1.9e-5 on the peak pin force; the former Python flank law on Exudyn:
-    5.5e-5 and 2.0e-5), the same phases and strikes, both balances closed. The harmonic groove's strikes need
+    5.5e-5 and 2.0e-5; with the motor-driven cam, whose groove the connectors tie to the cam angle: 6e-5 and
+    3.1e-5), the same phases and strikes, both balances closed. The harmonic groove's strikes need
     the tighter Newton tolerance of ``exudyn_settings`` (at the other gearshifts' 1e-6: peak pin force 1251 N
     against 1057 N).
     """
