@@ -28,9 +28,9 @@ constant-speed shifts within 5e-5 on times and peak pin force, the same
 strikes, energy balances below 1e-5 (docs/gearshift.md). With a
 motor-driven cam the guide contacts take the cam angle as their driver (the
 groove follows ``h(theta)`` and the flanks react on the cam) and the motor's
-torque line is a compiled force. The
-pin root is tied to the sleeve by the lumped axial spring-damper of the
-beam/fork and held in rotation by its torsional spring.
+torque line is a compiled force. The pin root is tied to the sleeve by the
+lumped axial spring-damper of the beam/fork and held in rotation by its
+torsional spring.
 
 Dog-teeth contact is written in the developed view at the impact radius with
 the sleeve tooth as a point and the gear teeth widened by it (both roofs have
