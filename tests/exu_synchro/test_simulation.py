@@ -188,11 +188,16 @@ def test_every_shipped_alternative_closes_the_balance(case_data, name, variant):
     """The shipped alternatives (Hertz line flanks, Kelvin-Voigt teeth) on every shipped shift, Exudyn.
 
     Measured 2026-12-18: all below 2e-4; the Hertz line law on the constant-speed grooves after one
-    halving (2.5e-3 to 8.7e-3 at 0.05 ms). Since the constant-speed cases step at 0.05 ms with the
-    flank contacts at 0.01 ms (2026-12-23), Kelvin-Voigt teeth there close after one halving on the
-    1->2 and 3->2 shifts (2026-12-24: 1.2e-4 and 1.3e-4 halved, above 1e-3 before) and at 4.8e-4 and
-    7.1e-4 without one on 2->3 and 3->4: the contact-driven step resolves the flank contacts, not the
-    0.5 ms compliant tooth contact. About 2 minutes.
+    halving (2.5e-3 to 8.7e-3 at 0.05 ms) on the Python law; compiled (2026-12-24) it closes on every
+    shift without one. Since the constant-speed cases step at 0.05 ms with the flank contacts at
+    0.01 ms (2026-12-23), Kelvin-Voigt teeth there close after one halving on the 1->2 and 3->2 shifts
+    (2026-12-24: 1.2e-4 and 1.3e-4 halved, 1.1e-3 and 1.3e-3 before) and at 4.8e-4 and 7.1e-4 without
+    one on 2->3 and 3->4: the contact-driven step resolves the flank contacts, not the 0.5 ms
+    compliant tooth contact. Holding the contact step through every tooth contact closed those
+    balances to 1e-5 or better (tried 2026-12-24), but on 3->4 the pin then chattered on its return
+    flank to the end of meshing (strikes to 585 N every 0.05 ms, where RADAU5, a fixed 0.01 ms step
+    and the case steps halved all show the pin settling at 160 N): a chatter of the case's step pair
+    at spectral radius 0.95, gone at 0.9 or at 0.02/0.01 ms; not kept. About 1 minute.
     """
     section, key, value = variant
     data = case_data(name)
