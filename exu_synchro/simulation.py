@@ -63,10 +63,13 @@ def exudyn_settings(case) -> SolverSettings:
         # residuals are forces of ~1e3 N on stiffnesses of ~1e9 N/m: Exudyn's default absolute Newton
         # tolerance (1e-10) stalls at round-off and silently shrinks the step, so it is scaled to the problem
         absolute = 1e-6
-        if case.pin.foundation == "hertz_line":
-            # the compiled Hertz connectors' Newton converges linearly (a numerical Jacobian of a stiffening
-            # law); at 1e-6 it stops early at the pin's flank strikes (measured, 2->3 harmonic: peak pin force
-            # 1251 N against RADAU5's 1057 N, energy balance 5.8e-3; at 1e-8: 1056.7 N, 7.8e-5)
+        if case.pin.foundation == "hertz_line" or case.dog_teeth.contact == "kelvin_voigt":
+            # modified Newton converges linearly on the stiffening Hertz connectors (a numerical Jacobian) and
+            # on the compliant teeth (a Python law whose Jacobian is refreshed now and then); at 1e-6 it stops
+            # early at the pin's flank strikes (measured, 2->3 harmonic on the Hertz law: peak pin force 1251 N
+            # against RADAU5's 1057 N, energy balance 5.8e-3; at 1e-8: 1056.7 N, 7.8e-5) and lets the pin
+            # chatter on its flank over a long fine stretch (3->4 constant speed, Kelvin-Voigt teeth: strikes
+            # to 585 N where RADAU5 settles at 160 N; at 1e-8: 162 N)
             absolute = 1e-8
         return SolverSettings(**step, newton_relative_tolerance=1e-8, newton_absolute_tolerance=absolute)
     return SolverSettings(**step)

@@ -231,6 +231,19 @@ class GearshiftParts:
         """The beam/fork spring-damper force from the pin-root and sleeve positions and rates (any medium)."""
         return self.k_fork * (root - sleeve) + self.c_fork * (root_rate - sleeve_rate)
 
+    def tooth_gaps(self, marks):
+        """Compliant teeth: ``(t, q, v) -> [(penetration, rate)]`` of both flanks (a phase's ``contact_gaps``)."""
+        if not self.compliant_teeth:
+            return None
+
+        def gaps(t, q, v):
+            if marks.tooth_offset is None:
+                return []
+            _, right, left = self.tooth_penetrations(q, marks)
+            return [(right, float(self.flank_rows["right"] @ v)), (left, float(self.flank_rows["left"] @ v))]
+
+        return gaps
+
     def tooth_contact_forces(self, q, v, marks):
         """Kelvin-Voigt normal forces [N] on the (right, left) flanks, and their normal rates."""
         if marks is None or marks.tooth_offset is None:

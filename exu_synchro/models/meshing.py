@@ -182,6 +182,7 @@ def meshing_phases(parts, marks: MeshingState, force_function, jacobian_function
             "meshing",
             on_entry=on_entry,
             jacobian=jacobian_function("III"),
+            contact_gaps=parts.tooth_gaps(marks),
         ),
     }
     for flank in ("right", "left"):

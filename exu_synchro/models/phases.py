@@ -217,6 +217,10 @@ class Phase:
     ``on_entry(state)``, if given, is called once when the phase is entered,
     with the state just before its constraints switch on (models use it to
     remember entry positions and speeds for travel-based events and targets).
+    ``contact_gaps(t, q, v) -> [(penetration, rate), ...]``, if given, are the
+    contacts the phase's Python force acts through (compliant dog teeth): an
+    integrator with a contact step resolves the changes of their states as
+    it does the guide contacts' (:mod:`exu_synchro.solvers.contact_steps`).
     """
 
     name: str
@@ -226,6 +230,7 @@ class Phase:
     description: str = ""
     on_entry: Callable[[StepState], None] | None = None
     jacobian: Callable[[float, np.ndarray, np.ndarray], tuple] | None = None
+    contact_gaps: Callable[[float, np.ndarray, np.ndarray], list] | None = None
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,9 @@ takes it as the fine step and ``step_size`` as the steady one:
   step meanwhile (a strike's bounces follow within a fraction of a millisecond).
 
 Every change of contact state is therefore stepped as at a fixed fine step.
+A phase whose Python force acts through contacts of its own (compliant dog
+teeth: :attr:`~exu_synchro.models.phases.Phase.contact_gaps`) has their
+penetrations and rates looked at in the same way.
 """
 
 from __future__ import annotations
@@ -61,17 +64,22 @@ class ContactDrivenSteps:
         self._last_near = self._last_look = 0.0
         #: the contact states at the last look (``None``: not yet looked at in this phase)
         self._touching = None
+        #: the phase's own contacts, ``(t, q, v) -> [(penetration, rate)]`` of the model's coordinates (``None``: none)
+        self._phase_gaps = None
+        self._size = model.size
         #: steps taken at the steady step, and steady steps redone at the fine one
         self.steady_steps = 0
         self.redone_steps = 0
 
-    def begin(self, t: float):
-        """A phase begins at ``t``: start fine (a switch may come with a strike)."""
+    def begin(self, t: float, phase_gaps=None):
+        """A phase begins at ``t``: start fine (a switch may come with a strike); ``phase_gaps`` are its own
+        contacts' (:attr:`~exu_synchro.models.phases.Phase.contact_gaps`)."""
         self.current = self.fine
         self._last_near = self._last_look = t
         self._touching = None
+        self._phase_gaps = phase_gaps
 
-    def _outlook(self, positions, velocities):
+    def _outlook(self, t, positions, velocities):
         """Contact states and the time until the first would change at the present rates (linear).
 
         Plain floats: on the ~20 contacts of a pin a loop is faster than numpy's per-call overhead.
@@ -90,6 +98,14 @@ class ContactDrivenSteps:
                 elif rate != 0.0:
                     # open: the distance to the flank it moves towards
                     soonest = min(soonest, (half - gap if rate > 0.0 else half + gap) / abs(rate))
+        if self._phase_gaps is not None:
+            n = self._size
+            for penetration, rate in self._phase_gaps(t, positions[:n], velocities[:n]):
+                touching.append(penetration > 0.0)
+                if penetration > 0.0:
+                    soonest = 0.0
+                elif rate > 0.0:
+                    soonest = min(soonest, -penetration / rate)
         return touching, soonest
 
     def judge(self, t: float, positions, velocities) -> tuple[bool, bool]:
@@ -107,7 +123,7 @@ class ContactDrivenSteps:
             if t - self._last_look < self.steady:
                 return True, False
             self._last_look = t
-        touching, time_to_change = self._outlook(positions, velocities)
+        touching, time_to_change = self._outlook(t, positions, velocities)
         changed = touching != self._touching
         near = changed or time_to_change < HORIZON_STEPS * self.steady
         if self.current == self.steady and changed:

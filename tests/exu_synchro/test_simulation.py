@@ -181,6 +181,19 @@ def test_results_do_not_depend_on_the_callers_blas_threads(case_data):
 GEARSHIFTS = sorted(path.stem for path in (Path(__file__).resolve().parents[2] / "cases").glob("robotized_*.toml"))
 
 
+@pytest.mark.parametrize("name", ["robotized_1to2_constant_speed", "robotized_3to2_constant_speed"])
+def test_compliant_teeth_are_stepped_at_the_contact_step_through_their_contact(case_data, name):
+    """Kelvin-Voigt dog teeth on a constant-speed groove (steps 0.05 ms, contact step 0.01 ms): the contact-driven
+    step holds the contact step through each 0.5 ms tooth contact (phase III's ``contact_gaps``), so the balance
+    closes at the case's steps far inside the gate: measured 3.6e-7 and 3.5e-8, against 1.1e-3 and 1.3e-3 with
+    the tooth contact at the steady step (one halving then)."""
+    data = case_data(name)
+    data["dog_teeth"]["contact"] = "kelvin_voigt"
+    result = simulate(_case(data))
+    assert result.metrics["step_halvings"] == 0
+    assert result.metrics["energy_balance_error"] < 1e-5
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("variant", [("pin", "foundation", "hertz_line"), ("dog_teeth", "contact", "kelvin_voigt")])
 @pytest.mark.parametrize("name", GEARSHIFTS)
@@ -190,18 +203,16 @@ def test_every_shipped_alternative_closes_the_balance(case_data, name, variant):
     Measured 2026-12-18: all below 2e-4; the Hertz line law on the constant-speed grooves after one
     halving (2.5e-3 to 8.7e-3 at 0.05 ms) on the Python law; compiled (2026-12-24) it closes on every
     shift without one. Since the constant-speed cases step at 0.05 ms with the flank contacts at
-    0.01 ms (2026-12-23), Kelvin-Voigt teeth there close after one halving on the 1->2 and 3->2 shifts
-    (2026-12-24: 1.2e-4 and 1.3e-4 halved, 1.1e-3 and 1.3e-3 before) and at 4.8e-4 and 7.1e-4 without
-    one on 2->3 and 3->4: the contact-driven step resolves the flank contacts, not the 0.5 ms
-    compliant tooth contact. Holding the contact step through every tooth contact closed those
-    balances to 1e-5 or better (tried 2026-12-24), but on 3->4 the pin then chattered on its return
-    flank to the end of meshing (strikes to 585 N every 0.05 ms, where RADAU5, a fixed 0.01 ms step
-    and the case steps halved all show the pin settling at 160 N): a chatter of the case's step pair
-    at spectral radius 0.95, gone at 0.9 or at 0.02/0.01 ms; not kept. About 1 minute.
+    0.01 ms (2026-12-23), Kelvin-Voigt teeth there needed one halving on 1->2 and 3->2 (balances 1.1e-3
+    and 1.3e-3, 4.8e-4 and 7.1e-4 on 2->3 and 3->4) until the contact-driven step held the contact step
+    through the 0.5 ms compliant tooth contact as well, with Newton's absolute tolerance at 1e-8
+    (2026-12-24: 3.6e-7, 3.5e-8, 4.2e-7 and 6.3e-6; at 1e-6 the pin chattered on its return flank
+    on 3->4 over the long fine stretch, strikes to 585 N every 0.05 ms where RADAU5 shows it settling
+    at 160 N). No halving anywhere. About 1 minute.
     """
     section, key, value = variant
     data = case_data(name)
     data[section][key] = value
     result = simulate(_case(data))
     assert result.metrics["energy_balance_error"] <= data["simulation"].get("energy_balance_tolerance", 1e-3)
-    assert result.metrics["step_halvings"] <= (1 if "constant_speed" in name else 0)
+    assert result.metrics["step_halvings"] == 0

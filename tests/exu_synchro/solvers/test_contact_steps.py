@@ -96,6 +96,39 @@ def test_a_steady_step_that_ends_in_contact_is_redone_at_the_contact_step():
     assert closing[0] and times[0] == pytest.approx(closing_time, abs=CONTACT_STEP)
 
 
+@pytest.mark.parametrize("declared", [True, False])
+def test_a_phase_force_contact_is_stepped_at_the_contact_step_while_it_touches(declared):
+    """A wall of its own (a Python force, as compliant dog teeth) inside the guide's clearance, declared as the
+    phase's ``contact_gaps`` or not. Declared, its whole contact (half a period of the wall spring, 0.31 ms) is
+    stepped at the contact step (measured 50 steps) and the bounce keeps the speed (no damping: measured 2e-5);
+    undeclared, the step goes back to the steady one inside the contact (measured: 9 contact steps, then 2
+    steady ones) and the rebound speed is off by 6.4 %."""
+    wall = 0.25 * BACKLASH
+
+    def wall_force(t, q, v):
+        return np.array([-STIFFNESS * max(q[0] - wall, 0.0)])
+
+    def wall_gaps(t, q, v):
+        return [(float(q[0]) - wall, float(v[0]))]
+
+    end_time = wall / SPEED + 2.0 * CONTACT_TIME
+    contacts = GuideContacts((0,), (STIFFNESS,), (0.0,), BACKLASH, fixed_guide)
+    phase = Phase("run", (), wall_force, (Event("end", lambda s: s.t - end_time, None),))
+    if declared:
+        phase = Phase(phase.name, (), wall_force, phase.events, contact_gaps=wall_gaps)
+    model = PhaseModel(["x"], [[MASS]], [0.0], [SPEED], {}, {"run": phase}, "run", 2.0 * end_time, contacts=(contacts,))
+    history = run(model, CONTACT_STEP)
+    in_contact = history.positions[1:, 0] > wall
+    steps = np.diff(history.time)[in_contact]
+    rebound = history.velocities[-1, 0]
+    if declared:
+        assert in_contact.sum() >= 40 and np.all(steps <= CONTACT_STEP * (1 + 1e-9))
+        assert rebound == pytest.approx(-SPEED, rel=1e-3)
+    else:
+        assert np.any(steps > 1.5 * CONTACT_STEP)
+        assert abs(rebound / -SPEED - 1.0) > 0.03
+
+
 def test_without_guide_contacts_or_a_contact_step_the_step_is_fixed():
     history = run(bouncing_model(3e-3), STEADY_STEP * 2.0)  # not below the step: never taken
     assert history.stats.contact_step_size is None and history.stats.steady_steps == 0
