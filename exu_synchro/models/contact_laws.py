@@ -50,11 +50,11 @@ class LineContactFlanks:
         ``ops=None``: numpy, ``depth`` and ``rate`` with the contacts on the last axis. With ``ops`` (a
         compiled medium) the force of the single ``contact``.
         """
-        if ops is None:
-            return self.force_and_derivatives(depth, rate)[0]
-        load, tangent = self.law.closed_form(depth, ops)
-        pushed = self.fractions[contact] * (load + self.damping_time * tangent * rate)
-        return ops.where(depth > 0.0, ops.maximum(pushed, 0.0), 0.0)
+        medium = np if ops is None else ops
+        fractions = np.asarray(self.fractions) if ops is None else self.fractions[contact]
+        load, tangent = self.law.closed_form(depth, medium)
+        pushed = fractions * (load + self.damping_time * tangent * rate)
+        return medium.where(depth > 0.0, medium.maximum(pushed, 0.0), 0.0)
 
     def force_and_derivatives(self, depth, rate):
         """``F_i``, ``dF_i/dd_i`` and ``dF_i/dd_i'`` (numpy; zero where a node is off its flank or cut off).

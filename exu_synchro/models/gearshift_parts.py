@@ -237,22 +237,23 @@ class GearshiftParts:
             return None
 
         def gaps(t, q, v):
-            if marks.tooth_offset is None:
-                return []
-            _, right, left = self.tooth_penetrations(q, marks)
-            return [(right, float(self.flank_rows["right"] @ v)), (left, float(self.flank_rows["left"] @ v))]
+            return [] if marks.tooth_offset is None else self._tooth_flanks(q, v, marks)
 
         return gaps
+
+    def _tooth_flanks(self, q, v, marks) -> list:
+        """``[(penetration, its rate)]`` of the (right, left) tooth flanks, in the developed view."""
+        _, right, left = self.tooth_penetrations(q, marks)
+        return [(right, float(self.flank_rows["right"] @ v)), (left, float(self.flank_rows["left"] @ v))]
 
     def tooth_contact_forces(self, q, v, marks):
         """Kelvin-Voigt normal forces [N] on the (right, left) flanks, and their normal rates."""
         if marks is None or marks.tooth_offset is None:
             return (0.0, 0.0), (0.0, 0.0)
         cos_beta = math.cos(self.teeth.flank_angle_rad)
-        _, right, left = self.tooth_penetrations(q, marks)
         forces, rates = [], []
-        for penetration, flank in ((right, "right"), (left, "left")):
-            rate = cos_beta * float(self.flank_rows[flank] @ v)
+        for penetration, flank_rate in self._tooth_flanks(q, v, marks):
+            rate = cos_beta * flank_rate
             force = self.contact_stiffness * cos_beta * penetration + self.contact_damping * rate
             forces.append(max(force, 0.0) if penetration > 0.0 else 0.0)
             rates.append(rate)

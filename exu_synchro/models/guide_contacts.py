@@ -128,17 +128,21 @@ class GuideContacts:
         gap, rate = self.relative(t, q, v)
         return self._linear_contact(gap, rate)[1] if self.law is None else self.law_force(gap, rate)
 
+    def _penetrations(self, gap, rate, ops=None):
+        """``(sign(r_i), p_i, p_i')`` of the nonlinear law (numpy, or in the medium ``ops``)."""
+        side, distance = (np.sign(gap), np.abs(gap)) if ops is None else (ops.sign(gap), ops.abs(gap))
+        return side, distance - 0.5 * self.backlash, side * rate
+
     def law_force(self, gap, rate, ops=None, contact=None):
         """``Q_i`` of the nonlinear ``law`` from ``r_i``, ``r_i'``: numpy, or one ``contact``'s in a medium ``ops``."""
-        side, depth = (np.sign(gap), np.abs(gap)) if ops is None else (ops.sign(gap), ops.abs(gap))
-        return -side * self.law.force(depth - 0.5 * self.backlash, side * rate, ops, contact)
+        side, depth, depth_rate = self._penetrations(gap, rate, ops)
+        return -side * self.law.force(depth, depth_rate, ops, contact)
 
     def forces(self, t, q, v):
         """Forces ``Q_i`` on the contact coordinates and their derivatives ``dQ_i/dx_i``, ``dQ_i/dx_i'``."""
         if self.law is not None:
-            gap, rate = self.relative(t, q, v)
-            side = np.sign(gap)
-            force, by_depth, by_rate = self.law.force_and_derivatives(np.abs(gap) - 0.5 * self.backlash, side * rate)
+            side, depth, depth_rate = self._penetrations(*self.relative(t, q, v))
+            force, by_depth, by_rate = self.law.force_and_derivatives(depth, depth_rate)
             # dp/dx = sign(r), dp'/dx' = sign(r): Q = -sign(r) F gives dQ/dx = -F_p, dQ/dx' = -F_p'
             return -side * force, -by_depth, -by_rate
         touching, force = self._linear_contact(*self.relative(t, q, v))

@@ -161,14 +161,8 @@ def test_the_guide_law_is_the_pin_law_without_its_tension_cutoff():
     contacts = GuideContacts(
         tuple(pin.w_dofs), tuple(pin.foundation_stiffness), tuple(pin.foundation_damping), pin.backlash, steady_guide
     )
-    rng = np.random.default_rng(3)
-    s, s_dot, _ = steady_guide(0.01)
     pulling_nodes = 0
-    for _ in range(200):
-        u = np.zeros(pin.n_dof)
-        v = np.zeros(pin.n_dof)
-        u[pin.w_dofs] = s + rng.uniform(-2e-5, 2e-5, pin.n_nodes)
-        v[pin.w_dofs] = s_dot + rng.uniform(-20.0, 20.0, pin.n_nodes)
+    for s, s_dot, u, v in _random_pin_states(pin, np.random.default_rng(3), 200):
         drive, back = pins[False].flank_forces(u, s, v, s_dot)
         assert drive - back == pytest.approx(contacts.forces(0.01, u, v)[0], rel=1e-12, abs=1e-9)
         clipped_drive, clipped_back = pins[True].flank_forces(u, s, v, s_dot)
