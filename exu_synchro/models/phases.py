@@ -151,12 +151,13 @@ class Constraint:
     description: str = ""
 
 
-@dataclass
+@dataclass(slots=True)
 class StepState:
     """State at the end of a step, handed to event and output functions.
 
     ``multipliers`` maps each active constraint name to its force ``lambda``
-    (generalized force ``+lambda * row`` on the coordinates).
+    (generalized force ``+lambda * row`` on the coordinates). Slots: the
+    Exudyn path makes one per step.
     """
 
     t: float

@@ -297,7 +297,9 @@ def reported_series(model, history, row_names=()) -> RunSeries:
     series = evaluate_outputs(model, history)
     rows = {name: series.pop(name) for name in row_names}
     engine_phase = history.phase_names().astype(str)
-    series["phase"] = np.array([model.report_phase(name) for name in engine_phase])
+    # a few engine phases over thousands of samples: map each name once
+    names, inverse = np.unique(engine_phase, return_inverse=True)
+    series["phase"] = np.array([model.report_phase(name) for name in names])[inverse.reshape(-1)]
     series["engine_phase"] = engine_phase
     units = {output.name: output.unit for output in model.outputs if output.name not in rows}
     units.update(phase="-", engine_phase="-")

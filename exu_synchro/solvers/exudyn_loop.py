@@ -22,6 +22,7 @@ from .history import IntegratorStats, RawHistory, Recorder, SimulationError
 from .progress import Progress, throttled
 from .settings import SolverSettings
 from .switching import (
+    any_crossed,
     call_entry_hook,
     check_finite,
     count_switch,
@@ -100,6 +101,8 @@ def integrate_exudyn(
         def observe(t_state, phase=phase, events=events, watch=watch):
             if t_state == watch.t:
                 return True  # the first call sees the start state
+            if t_state > model.end_time:
+                return False  # the run's last step went past the time limit: not part of the result
             accepted = _accept_step(system, watch, t_state, phase, events, recorder, stepper)
             if accepted and tick is not None:
                 tick(t_state)
@@ -113,9 +116,9 @@ def integrate_exudyn(
             if watch.crossing is not None:
                 break
             if watch.resize:
-                # the loop stopped to change the step: Exudyn took one more step, go back to the last accepted state
+                # the loop stopped to change the step: go on from the last accepted state
                 watch.resize = False
-                system.restore(watch.snapshot)
+                system.restore(system.save() if watch.snapshot is None else watch.snapshot)
                 continue
             if converged:
                 raise SimulationError(
@@ -125,6 +128,8 @@ def integrate_exudyn(
                     f"{model.end_time * 1e3:.0f} ms (force too small to synchronize, "
                     f"or a blocked mechanism?)",
                 )
+            if watch.snapshot is None:
+                watch.snapshot = system.saved_step_start(watch.t)
             _shorter_step(system, watch, stepper.current, phase, events, recorder)
         steps += watch.steps
         t = watch.t
@@ -174,8 +179,11 @@ class _Watch:
     ``state`` the model state at that time ``t``; ``crossing`` becomes the
     (values, state) of a step over which an event crossed, ``resize`` asks for
     the stretch to go on at another step size, ``steps`` counts the steps
-    looked at. A class with slots, not a dict: it is read and written once a
-    step.
+    looked at. ``snapshot`` is ``None`` while the run goes on: the last
+    accepted state is then read only when it is needed, from Exudyn's
+    start-of-step state (a step crossed an event, was to be redone, or failed)
+    or its present one (the run stopped to change the step there). A class
+    with slots, not a dict: it is read and written once a step.
     """
 
     __slots__ = ("previous", "snapshot", "t", "state", "crossing", "resize", "steps")
@@ -190,36 +198,46 @@ def _trial_step(system, watch, h, phase, events, recorder) -> bool:
 
     Returns ``False`` if Newton failed (the system is then in an undefined state).
     """
-    system.restore(watch.snapshot)
+    start = watch.snapshot
+    system.restore(start)
     if not system.step(watch.t, h):
         return False
-    _accept_step(system, watch, watch.t + h, phase, events, recorder)
+    _accept_step(system, watch, watch.t + h, phase, events, recorder, start=start)
+    if watch.snapshot is None:
+        watch.snapshot = system.save()
     return True
 
 
-def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None) -> bool:
+def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None, start=None) -> bool:
     """Look at the state a step reached at ``t_state``: record it, or note the event crossing.
 
     Returns ``True`` if the step was accepted (no event crossed and, with a
     ``stepper``, the step kept; :class:`ContactDrivenSteps`), after which it is
-    the new start (``watch``'s previous values, snapshot, time and state). A
-    ``False`` with ``watch.resize`` set asks for the stretch to go on at
-    ``stepper.current`` from the last accepted state.
+    the new start (``watch``'s previous values, time and state; its snapshot
+    is read when needed). A ``False`` with ``watch.resize`` set asks for the
+    stretch to go on at ``stepper.current`` from the last accepted state.
+    ``start`` is the snapshot the step started from if known (a single
+    step), else Exudyn's start-of-step state is read.
     """
     watch.steps += 1
-    snapshot, state = system.save_state(t_state, phase)
+    state, full = system.observed_state(t_state, phase)
     check_finite(state)
     # a steady step in which a contact changed is redone first: an event in it is then located at the fine step
-    keep, switch = (True, False) if stepper is None else stepper.judge(t_state, *snapshot.state[:2])
-    if not keep:
-        watch.resize = True
-        return False
-    values = event_values(events, state)
-    if crossed(values, watch.previous):
+    if stepper is None:
+        switch = False
+    else:
+        keep, switch = stepper.judge(t_state, full[0], full[1])
+        if not keep:
+            watch.snapshot = start if start is not None else system.saved_step_start(watch.t)
+            watch.resize = True
+            return False
+    values = [event.function(state) for event in events]
+    if any_crossed(values, watch.previous):
+        watch.snapshot = start if start is not None else system.saved_step_start(watch.t)
         watch.crossing = (values, state)
         return False
     recorder.add(state)
-    watch.previous, watch.snapshot, watch.t, watch.state, watch.resize = values, snapshot, t_state, state, switch
+    watch.previous, watch.snapshot, watch.t, watch.state, watch.resize = values, None, t_state, state, switch
     return not switch
 
 

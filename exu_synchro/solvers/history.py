@@ -166,12 +166,15 @@ class Recorder:
         self.model = model
         self.integrator = integrator
         self.started = time.perf_counter()
+        # the samples' fields, not the StepStates: floats, arrays and dicts of floats are not tracked by the cyclic
+        # garbage collector, which then does not traverse thousands of samples at every collection
         self.time: list[float] = []
         self.positions: list[np.ndarray] = []
         self.velocities: list[np.ndarray] = []
         self.multipliers: list[dict[str, float]] = []
-        self.phase_index: list[int] = []
         self.phases: list[PhaseRecord] = []
+        #: number of samples recorded when each phase of ``phases`` began
+        self._phase_starts: list[int] = []
         self.impulses: list[dict] = []
         self.events: list[dict] = []
         self.impulsive_loss = 0.0
@@ -222,10 +225,11 @@ class Recorder:
         work: dict[str, float] = {}
         segments = []
         bounds = self._integral_starts + [t.size]
+        phase_index = self.phase_index
         for start, stop in zip(bounds[:-1], bounds[1:]):
             if stop - start < 2:
                 continue
-            record = int(self.phase_index[start])
+            record = int(phase_index[start])
             part = slice(start, stop)
             powers = self._powers(t[part], q[part], v[part], self.multipliers[part], self.phases[record].name)
             dt = np.diff(t[part])
@@ -239,6 +243,7 @@ class Recorder:
 
     def begin_phase(self, name: str, t: float):
         self.phases.append(PhaseRecord(name, t, t, ""))
+        self._phase_starts.append(len(self.time))
 
     def end_phase(self, t: float, event: str):
         self.phases[-1].end = t
@@ -255,7 +260,16 @@ class Recorder:
         self.positions.append(state.q)
         self.velocities.append(state.v)
         self.multipliers.append(state.multipliers)
-        self.phase_index.append(len(self.phases) - 1)
+
+    @property
+    def phase_index(self) -> np.ndarray:
+        """Index into ``phases`` of every sample: the last phase begun before it was recorded."""
+        counts = np.arange(len(self.time))
+        return np.searchsorted(np.asarray(self._phase_starts, dtype=int), counts, side="right") - 1
+
+    def _stacked(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Times, positions and velocities of the samples, stacked."""
+        return np.array(self.time), np.array(self.positions), np.array(self.velocities)
 
     def impulse(self, t: float, phase: str, before: np.ndarray, after: np.ndarray):
         mass = self.model.energy_mass_matrix
@@ -268,7 +282,7 @@ class Recorder:
 
     def history(self, wall_time: float, steps: int, stats: IntegratorStats) -> RawHistory:
         """The recorded run, its powers integrated (:meth:`supplied_work`)."""
-        t, q, v = np.array(self.time), np.array(self.positions), np.array(self.velocities)
+        t, q, v = self._stacked()
         work, segments = self.supplied_work(t, q, v)
         return self._history((t, q, v), self.phases, wall_time, steps, stats, work, segments)
 
@@ -283,8 +297,7 @@ class Recorder:
         if phases and not phases[-1].end_event:
             phases[-1].end, phases[-1].end_event = self.time[-1], FAILED_EVENT
         wall_time = time.perf_counter() - self.started
-        samples = np.array(self.time), np.array(self.positions), np.array(self.velocities)
-        return self._history(samples, phases, wall_time, len(self.time), IntegratorStats(), {}, [])
+        return self._history(self._stacked(), phases, wall_time, len(self.time), IntegratorStats(), {}, [])
 
     def _history(self, samples, phases, wall_time, steps, stats, work, segments) -> RawHistory:
         t, q, v = samples
@@ -297,7 +310,7 @@ class Recorder:
             positions=q,
             velocities=v,
             multipliers=multipliers,
-            phase_index=np.array(self.phase_index, dtype=int),
+            phase_index=self.phase_index,
             phases=phases,
             impulsive_energy_loss=self.impulsive_loss,
             impulses=self.impulses,

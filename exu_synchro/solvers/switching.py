@@ -26,6 +26,7 @@ __all__ = [
     "count_switch",
     "call_entry_hook",
     "event_values",
+    "any_crossed",
     "crossed",
     "entry_multipliers",
     "check_finite",
@@ -93,6 +94,14 @@ def event_values(events, state: StepState) -> list:
 def crossed(values: list, previous: list) -> list:
     """Indices of events that rose from negative to non-negative over a step."""
     return [i for i in range(len(values)) if values[i] >= 0.0 and previous[i] < 0.0]
+
+
+def any_crossed(values: list, previous: list) -> bool:
+    """Whether an event rose from negative to non-negative over a step (the per-step test of the Exudyn path)."""
+    for value, before in zip(values, previous):
+        if value >= 0.0 > before:
+            return True
+    return False
 
 
 def entry_multipliers(

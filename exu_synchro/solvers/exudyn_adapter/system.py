@@ -82,7 +82,7 @@ class ExudynSystem(ItemBuilder):
         self._active: dict[str, tuple] = {}
         self._active_ae: list[tuple[str, int]] = []
         self._offsets_written: dict[str, float | None] = {}
-        n = model.size
+        n = self._size = model.size
         self._container = exu.SystemContainer()
         mbs = self._container.AddSystem()
         self.mbs = mbs
@@ -166,6 +166,8 @@ class ExudynSystem(ItemBuilder):
                 for name in with_phase_laws
             }
         mbs.Assemble()
+        #: Exudyn's system data, read once a step (an attribute of the MainSystem costs a lookup each time)
+        self._data = mbs.systemData
         self._ae_index = {name: mbs.systemData.GetObjectLTGAE(obj)[0] for name, obj in self._constraint_objects.items()}
         #: (ODE2 index of the guide coordinate, guide motion, whether time moves it) per realised GuideContacts
         self.guides = [
@@ -190,8 +192,10 @@ class ExudynSystem(ItemBuilder):
         #: (constraint object, target, activation time, activation value) of the active moving targets
         self._moving = []
         self._observer = None
-        self._step_start = 0.0
-        mbs.SetPreStepUserFunction(self._pre_step)
+        # the observer looks at each step's state after the step (PostStep: Exudyn's start-of-step state is then
+        # still the previous step's, and a stop there leaves the system at the observed state); moving constraint
+        # targets are written before each step, with the step's end time (PreStep, set while one is active)
+        mbs.SetPostStepUserFunction(self._post_step)
         self._solver.InitializeSolver(mbs, simulation)
 
     # ----------------------------------------------------------------- forces
@@ -277,6 +281,7 @@ class ExudynSystem(ItemBuilder):
             for name, start in self._active.items()
             if constraints[name].target is not hold
         ]
+        self.mbs.SetPreStepUserFunction(self._pre_step if self._moving else 0)
         self.set_offsets(t)
         self.restart()
 
@@ -311,7 +316,10 @@ class ExudynSystem(ItemBuilder):
 
     def _multipliers(self, algebraic) -> dict[str, float]:
         # with row.q + offset = 0 the multiplier is the reaction along +row (tests/.../test_integrators.py)
-        return {name: float(algebraic[index]) for name, index in self._active_ae}
+        if not self._active_ae:
+            return {}
+        values = algebraic.tolist()
+        return {name: values[index] for name, index in self._active_ae}
 
     def generalized_forces(self) -> np.ndarray:
         """``Q - K q - D q'`` as Exudyn computes it now, for the model's coordinates (the phase's force function, the
@@ -333,14 +341,20 @@ class ExudynSystem(ItemBuilder):
         # Exudyn's getters return fresh arrays: nothing to copy
         return _Snapshot(data.GetSystemState(), data.GetODE2Coordinates_tt(), data.GetTime(), self._mode == "restart")
 
-    def save_state(self, t: float, phase: str):
-        """Snapshot of the state reached at ``t`` and its model state (one read of Exudyn's state: the observer's)."""
-        data, n = self.mbs.systemData, self.model.size
-        state = data.GetSystemState()
-        return (
-            _Snapshot(state, data.GetODE2Coordinates_tt(), t, self._mode == "restart"),
-            StepState(t, state[0][:n], state[1][:n], self._multipliers(state[3]), phase),
-        )
+    def observed_state(self, t: float, phase: str) -> tuple[StepState, list]:
+        """The model state reached at ``t`` and Exudyn's whole state (one read: the observer's, once a step)."""
+        n = self._size
+        state = self._data.GetSystemState()
+        return StepState(t, state[0][:n], state[1][:n], self._multipliers(state[3]), phase), state
+
+    def saved_step_start(self, t: float) -> _Snapshot:
+        """Snapshot of the state the present step started from, at time ``t``.
+
+        Inside the observer that is the state of the step before the observed
+        one; after a Newton failure, that of the step before the failed one.
+        """
+        data, start = self._data, exu.ConfigurationType.StartOfStep
+        return _Snapshot(data.GetSystemState(start), data.GetODE2Coordinates_tt(start), t, self._mode == "restart")
 
     def restore(self, snapshot: _Snapshot):
         data = self.mbs.systemData
@@ -397,7 +411,6 @@ class ExudynSystem(ItemBuilder):
         if self._mode != "restart" or prescribed:
             data.SetODE2Coordinates_tt(accelerations)
         self._mode = "reinit"
-        self._step_start = t
 
     def _write_prescribed_accelerations(self, t: float, accelerations: np.ndarray) -> bool:
         """Write into ``accelerations`` what Exudyn's consistent ones leave out; whether there was any.
@@ -439,14 +452,15 @@ class ExudynSystem(ItemBuilder):
             full[guide] = slope * full[driver] + (curvature * rates[driver] ** 2 if second_derivative else 0.0)
 
     def _pre_step(self, mbs, t_end):
-        # Exudyn calls this before every step with the step's END time; the
-        # state readable here is the start-of-step state (the previous step's result).
-        if self._observer is not None and not self._observer(self._step_start):
-            return False
+        # Exudyn calls this before every step with the step's END time
         for constraint, target, t_activation, value_at_activation in self._moving:
             self.mbs.SetObjectParameter(constraint, "offset", [-target(t_end, t_activation, value_at_activation)[0]])
-        self._step_start = t_end
         return True
+
+    def _post_step(self, mbs, t):
+        # Exudyn calls this as each step begins, with the time of the state now readable: the previous step's
+        # result (the run's start state first); returning False stops the run there, with no further step
+        return True if self._observer is None else self._observer(t)
 
     def step(self, t: float, h: float) -> bool:
         """One generalized-alpha step from ``t`` to ``t + h``; ``False`` if Newton failed.
@@ -496,8 +510,8 @@ class ExudynSystem(ItemBuilder):
         """Step at ``step_size`` (default: the settings' one) from ``t`` towards ``end_time`` inside Exudyn's loop.
 
         ``observer(t_state)`` is called once per step with the time of the state now readable (the first call
-        sees the start state); returning ``False`` stops the loop. Exudyn computes one more step after the
-        stop, so the system is then one step beyond the observed state. Returns ``False`` if Newton failed.
+        sees the start state); returning ``False`` stops the loop, and the system stays at the observed state
+        (:meth:`saved_step_start` there is the step before). Returns ``False`` if Newton failed.
         """
         step_size = step_size or self.settings.step_size
         steps = max(1, int(math.ceil((end_time - t) / step_size - 1e-9)))
@@ -521,7 +535,6 @@ class ExudynSystem(ItemBuilder):
         no velocity jump is applied, and a failing step is halved by Exudyn's own adaptive step. The result is the
         cost of the same items over the same spans, not a simulation. Returns the number of steps taken.
         """
-        self.mbs.SetPreStepUserFunction(0)
         integration = self._simulation.timeIntegration
         integration.adaptiveStep = True
         steps = 0
@@ -532,11 +545,17 @@ class ExudynSystem(ItemBuilder):
             q = self.positions()
             values = {c: float(np.dot(self.model.constraints[c].row, q)) for c in self.model.phases[name].constraints}
             self.activate(name, start, values)
+            self._without_step_callbacks()
             self._initialize_at(start, end, count)
             self._solve_steps(start)
             # the step index counts from 1 in every run
             steps += self._solver.it.currentStepIndex - 1
         return steps
+
+    def _without_step_callbacks(self):
+        """No Python call before or after a step (the bare baselines): moving targets keep their offsets."""
+        self.mbs.SetPreStepUserFunction(0)
+        self.mbs.SetPostStepUserFunction(0)
 
     def solve_steps_bare(self, end_time: float) -> int:
         """Run Exudyn's own ``SolveDynamic`` over ``end_time`` at the step size (benchmark baseline).
@@ -552,6 +571,7 @@ class ExudynSystem(ItemBuilder):
         steps = max(1, int(round(end_time / self.settings.step_size)))
         simulation = simulation_settings(self.settings, end_time, steps, bool(self.model.contacts))
         simulation.timeIntegration.adaptiveStep = True
+        self._without_step_callbacks()
         self.mbs.SolveDynamic(simulation, storeSolver=True)
         # the step index counts from 1
         return self.mbs.sys["dynamicSolver"].it.currentStepIndex - 1
