@@ -82,22 +82,34 @@ class ContactDrivenSteps:
     def _outlook(self, t, positions, velocities):
         """Contact states and the time until the first would change at the present rates (linear).
 
-        Plain floats: on the ~20 contacts of a pin a loop is faster than numpy's per-call overhead.
+        Plain floats: on the ~20 contacts of a pin a loop is faster than numpy's per-call overhead (a
+        vectorized look measured 1.5 times slower), and comparisons instead of ``min`` and ``abs`` calls
+        (the same numbers: ``|g| - b/2 > 0`` exactly when ``|g| > b/2``).
         """
         touching, soonest = [], float("inf")
+        touches = touching.append
         for coordinates, guide, half in self._groups:
             gaps = (positions.take(coordinates) - positions[guide]).tolist()
             rates = (velocities.take(coordinates) - velocities[guide]).tolist()
             for gap, rate in zip(gaps, rates):
-                depth = abs(gap) - half
-                touching.append(depth > 0.0)
-                if depth > 0.0:
+                if gap > half or gap < -half:
+                    touches(True)
                     # touching: the penetration, if receding
                     if gap * rate < 0.0:
-                        soonest = min(soonest, depth / abs(rate))
-                elif rate != 0.0:
+                        time_to_change = (gap - half if gap > 0.0 else -gap - half) / (rate if rate > 0.0 else -rate)
+                        if time_to_change < soonest:
+                            soonest = time_to_change
+                else:
+                    touches(False)
                     # open: the distance to the flank it moves towards
-                    soonest = min(soonest, (half - gap if rate > 0.0 else half + gap) / abs(rate))
+                    if rate > 0.0:
+                        time_to_change = (half - gap) / rate
+                    elif rate < 0.0:
+                        time_to_change = (half + gap) / -rate
+                    else:
+                        continue
+                    if time_to_change < soonest:
+                        soonest = time_to_change
         if self._phase_gaps is not None:
             n = self._size
             for penetration, rate in self._phase_gaps(t, positions[:n], velocities[:n]):

@@ -187,9 +187,19 @@ class Recorder:
             recorders.append(self)
 
     def _powers(
-        self, t: np.ndarray, q: np.ndarray, v: np.ndarray, multipliers: list[dict[str, float]], phase: str
+        self,
+        t: np.ndarray,
+        q: np.ndarray,
+        v: np.ndarray,
+        multipliers: list[dict[str, float]],
+        phase: str,
+        columns: dict[str, np.ndarray],
     ) -> dict[str, np.ndarray]:
-        """Power supplied by every named source at the samples ``t`` of one phase [W]."""
+        """Power supplied by every named source at the samples ``t`` of one phase [W].
+
+        ``multipliers`` are the samples' multipliers, ``columns`` the same per constraint
+        (:meth:`_multiplier_columns`).
+        """
         model = self.model
         powers: dict[str, np.ndarray] = {}
         if model.power_terms is not None and model.phases[phase].force is not None:
@@ -210,18 +220,19 @@ class Recorder:
                 powers[compiled.name] = powers.get(compiled.name, 0.0) + compiled.power(q, v)
         constraints = np.zeros(t.size)
         for name in sorted(set().union(*multipliers)):
-            forces = np.array([sample.get(name, 0.0) for sample in multipliers])
-            constraints += forces * (v @ self._rows[name])
+            constraints += columns[name] * (v @ self._rows[name])
         powers["constraints"] = constraints
         return powers
 
-    def supplied_work(self, t: np.ndarray, q: np.ndarray, v: np.ndarray) -> tuple[dict[str, float], list]:
+    def supplied_work(self, t: np.ndarray, q: np.ndarray, v: np.ndarray, columns=None) -> tuple[dict[str, float], list]:
         """Work [J] of every named source: the trapezoidal integral of its power over each phase.
 
-        ``t``, ``q``, ``v`` are the recorded samples stacked. Also returns the
-        :class:`WorkSegment` of every integral, so that the energy balance can
-        be closed phase by phase.
+        ``t``, ``q``, ``v`` are the recorded samples stacked, ``columns`` their
+        multipliers per constraint if already made (:meth:`_multiplier_columns`).
+        Also returns the :class:`WorkSegment` of every integral, so that the
+        energy balance can be closed phase by phase.
         """
+        columns = self._multiplier_columns() if columns is None else columns
         work: dict[str, float] = {}
         segments = []
         bounds = self._integral_starts + [t.size]
@@ -231,7 +242,14 @@ class Recorder:
                 continue
             record = int(phase_index[start])
             part = slice(start, stop)
-            powers = self._powers(t[part], q[part], v[part], self.multipliers[part], self.phases[record].name)
+            powers = self._powers(
+                t[part],
+                q[part],
+                v[part],
+                self.multipliers[part],
+                self.phases[record].name,
+                {name: column[part] for name, column in columns.items()},
+            )
             dt = np.diff(t[part])
             segment_work = 0.0
             for key, power in powers.items():
@@ -283,8 +301,9 @@ class Recorder:
     def history(self, wall_time: float, steps: int, stats: IntegratorStats) -> RawHistory:
         """The recorded run, its powers integrated (:meth:`supplied_work`)."""
         t, q, v = self._stacked()
-        work, segments = self.supplied_work(t, q, v)
-        return self._history((t, q, v), self.phases, wall_time, steps, stats, work, segments)
+        columns = self._multiplier_columns()
+        work, segments = self.supplied_work(t, q, v, columns)
+        return self._history((t, q, v), self.phases, wall_time, steps, stats, work, segments, columns)
 
     def partial_history(self) -> RawHistory:
         """What was recorded so far, the open phase closed at the last sample with :data:`FAILED_EVENT`.
@@ -299,10 +318,30 @@ class Recorder:
         wall_time = time.perf_counter() - self.started
         return self._history(self._stacked(), phases, wall_time, len(self.time), IntegratorStats(), {}, [])
 
-    def _history(self, samples, phases, wall_time, steps, stats, work, segments) -> RawHistory:
+    def _multiplier_columns(self) -> dict[str, np.ndarray]:
+        """Every constraint's multiplier over the samples, 0 where it is not active.
+
+        The samples of a phase have the same active constraints in the same
+        order: each run of them is read into an array at once.
+        """
+        rows = self.multipliers
+        columns = {name: np.zeros(len(rows)) for name in self.model.constraints}
+        start = 0
+        while start < len(rows):
+            names = tuple(rows[start])
+            stop = start + 1
+            while stop < len(rows) and tuple(rows[stop]) == names:
+                stop += 1
+            if names:
+                values = np.array([list(row.values()) for row in rows[start:stop]])
+                for index, name in enumerate(names):
+                    columns[name][start:stop] = values[:, index]
+            start = stop
+        return columns
+
+    def _history(self, samples, phases, wall_time, steps, stats, work, segments, columns=None) -> RawHistory:
         t, q, v = samples
-        names = list(self.model.constraints)
-        multipliers = {name: np.array([row.get(name, 0.0) for row in self.multipliers]) for name in names}
+        multipliers = self._multiplier_columns() if columns is None else columns
         return RawHistory(
             integrator=self.integrator,
             coordinate_names=tuple(self.model.coordinate_names),
