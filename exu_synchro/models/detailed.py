@@ -58,6 +58,8 @@ DETAILED_REPORT_PHASES = {
     **{name: "III" for name in ("3a", "3b", "III", "III_slide_right", "III_slide_left")},
 }
 _PROBLEM = "fork"  # SynchronizerLaws: no force table, the fork presses the cone
+#: the seed-000 laws whose power the energy bookkeeping integrates
+_POWERED_LAWS = ("splash", "sliding", "cone")
 
 
 class Seed000Synchronizer:
@@ -73,7 +75,8 @@ class Seed000Synchronizer:
     initial_phase = "1a"
     report_phases = DETAILED_REPORT_PHASES
     meshing_constraints = ("sleeve_rotation", "sleeve_ring_axial", "ring_gear_spline")
-    stacked_laws = False
+    #: the powers and the cone torque take stacked samples: they evaluate the phases' pair laws
+    stacked_laws = True
 
     def __init__(self, case, parts):
         self.parts = parts
@@ -164,15 +167,22 @@ class Seed000Synchronizer:
                 matrix[sync, parts.root] += coefficient * by_pressing
                 matrix[sync, parts.xs] -= coefficient * by_pressing
 
-    def powers(self, phase: str, t: float, q, v) -> dict[str, float]:
-        powers = self.laws.powers(phase, t, q[self.sync], v[self.sync], _PROBLEM, self.pressing_force(q, v))
-        powers.pop("shift_force")  # the fork's work is the flank work through the springs
-        return powers
+    def powers(self, phase: str, t, q, v) -> dict:
+        """Power [W] of the splash, the axial sliding and the cone in ``phase``, from its pair laws.
 
-    def cone_torque_on_gear(self, phase: str, t: float, q, v) -> float:
-        """Cone torque on the ring (which is splined to the gear) [N m]."""
-        components = self.laws.components(phase, t, q[self.sync], v[self.sync], _PROBLEM, self.pressing_force(q, v))
-        return float(components["cone"][self.phir - self.parts.n_pin])
+        ``t`` a float and ``q``, ``v`` state vectors, or ``t`` of shape (N,) and (n, N) stacks of samples.
+        No shift force: the fork presses the cone, and its work is the flank work through the springs.
+        """
+        return self.phase_laws(phase).powers(t, q, v, _POWERED_LAWS)
+
+    def cone_torque_on_gear(self, phase: str, t, q, v):
+        """Cone torque on the ring (which is splined to the gear) [N m]; a float, or one per stacked sample."""
+        for law in self.phase_laws(phase).pair_laws:
+            if law.name == "cone":
+                forces, _ = law.forces(t, q, v)
+                # the law's second force acts on the sleeve's rotation, its reaction on the ring's
+                return -forces[1] if np.ndim(t) else float(-forces[1])
+        return np.zeros(np.shape(t)) if np.ndim(t) else 0.0
 
     # -- phases 1a-3b ----------------------------------------------------------------
     def add_phases(self, constraints: dict, phases: dict, marks, force_function, jacobian_function, rise_over) -> None:
