@@ -1,10 +1,11 @@
 """The Exudyn path: generalized-alpha at a fixed step with located events.
 
 Exudyn's implicit generalized-alpha (index 3) runs its own loop; after every
-step the events of the current phase are evaluated; when one rises through
-zero the step is redone from the saved state with a shorter step chosen by
-the Illinois variant of regula falsi until the crossing time is bracketed to
-``event_time_tolerance``. The phase then switches at that time
+step (Exudyn's PostStep function) the events of the current phase are
+evaluated; when one rises through zero the step is redone from the state it
+started from (read from Exudyn's start-of-step configuration) with a shorter
+step chosen by the Illinois variant of regula falsi until the crossing time is
+bracketed to ``event_time_tolerance``. The phase then switches at that time
 (:mod:`exu_synchro.solvers.switching`). A Newton failure is retried with
 halved steps before it is reported.
 """

@@ -517,7 +517,7 @@ class ExudynSystem(ItemBuilder):
         steps = max(1, int(math.ceil((end_time - t) / step_size - 1e-9)))
         self._initialize_at(t, t + steps * step_size, steps)
         self._observer = observer
-        # a PreStep returning False raises Exudyn's stop flag, which would end every later run at once
+        # a step function returning False raises Exudyn's stop flag, which would end every later run at once
         self.mbs.SetRenderEngineStopFlag(False)
         try:
             converged = self._solve_steps(t)
