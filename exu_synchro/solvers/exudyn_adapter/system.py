@@ -458,8 +458,8 @@ class ExudynSystem(ItemBuilder):
         return True
 
     def _post_step(self, mbs, t):
-        # Exudyn calls this as each step begins, with the time of the state now readable: the previous step's
-        # result (the run's start state first); returning False stops the run there, with no further step
+        # Exudyn calls this after every step (and once as the run begins) with the time of the state now readable;
+        # its start-of-step configuration still holds the step before; returning False stops the run there
         return True if self._observer is None else self._observer(t)
 
     def step(self, t: float, h: float) -> bool:

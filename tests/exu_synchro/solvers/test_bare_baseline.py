@@ -44,6 +44,8 @@ def test_the_phase_by_phase_bare_run_switches_the_items_and_calls_no_python():
     steps = system.solve_phases_bare([("push", 0.0, TIE_TIME), ("tied", TIE_TIME, END_TIME)])
     assert steps == round(END_TIME / STEP)
     assert system.force_calls == 0
+    # nor a function called before or after each step (the fast path's observer is a PostStep function)
+    assert system.mbs.GetPreStepUserFunction() == 0 and system.mbs.GetPostStepUserFunction() == 0
     x, y = system.positions()
     # coasting x reaches v0 * TIE_TIME, then the tie keeps the gap that x had there
     assert x - y == pytest.approx(SPEED * TIE_TIME, rel=1e-9)
