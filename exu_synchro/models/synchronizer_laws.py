@@ -360,7 +360,11 @@ class SynchronizerLaws:
         return d_q, d_v, d_pressing
 
     def powers(self, phase: str, t: float, q, v, problem: str, pressing=None) -> dict[str, float]:
-        """Power [W] each force group supplies (negative: dissipated); ``components . v`` in scalars."""
+        """Power [W] each force group supplies (negative: dissipated); ``components . v`` in scalars.
+
+        The energy bookkeeping integrates the phase laws' powers (:meth:`phase_laws`); this scalar form of the
+        same groups is their independent check (tests/exu_synchro/models/test_synchronizer_compiled.py).
+        """
         axial, torque = self.cone_loads(phase, t, q, v, problem, pressing)
         sleeve_sliding, ring_sliding = self.sliding
         splash = self.splash
@@ -376,7 +380,8 @@ class SynchronizerLaws:
         }
 
     def components(self, phase: str, t: float, q, v, problem: str, pressing=None) -> dict[str, np.ndarray]:
-        """Named generalized forces acting in ``phase``; they sum to :meth:`force`."""
+        """Named generalized forces acting in ``phase``; they sum to :meth:`force` (a check of :meth:`powers` in the
+        tests: tests/exu_synchro/models/test_synchronizer.py)."""
         axial, torque = self.cone_loads(phase, t, q, v, problem, pressing)
         sleeve_sliding, ring_sliding = self.sliding
         sliding = np.zeros(5)

@@ -224,15 +224,16 @@ class Recorder:
         powers["constraints"] = constraints
         return powers
 
-    def supplied_work(self, t: np.ndarray, q: np.ndarray, v: np.ndarray, columns=None) -> tuple[dict[str, float], list]:
+    def supplied_work(
+        self, t: np.ndarray, q: np.ndarray, v: np.ndarray, columns: dict[str, np.ndarray]
+    ) -> tuple[dict[str, float], list]:
         """Work [J] of every named source: the trapezoidal integral of its power over each phase.
 
         ``t``, ``q``, ``v`` are the recorded samples stacked, ``columns`` their
-        multipliers per constraint if already made (:meth:`_multiplier_columns`).
-        Also returns the :class:`WorkSegment` of every integral, so that the
-        energy balance can be closed phase by phase.
+        multipliers per constraint (:meth:`_multiplier_columns`). Also returns
+        the :class:`WorkSegment` of every integral, so that the energy balance
+        can be closed phase by phase.
         """
-        columns = self._multiplier_columns() if columns is None else columns
         work: dict[str, float] = {}
         segments = []
         bounds = self._integral_starts + [t.size]
