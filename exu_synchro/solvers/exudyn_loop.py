@@ -117,9 +117,9 @@ def integrate_exudyn(
             if watch.crossing is not None:
                 break
             if watch.resize:
-                # the loop stopped to change the step: go on from the last accepted state
+                # the loop stopped to redo a steady step at the contact step: go on from the state it started from
                 watch.resize = False
-                system.restore(system.save() if watch.snapshot is None else watch.snapshot)
+                system.restore(watch.snapshot)
                 continue
             if converged:
                 raise SimulationError(
@@ -179,12 +179,13 @@ class _Watch:
     ``previous`` are the event values, ``snapshot`` the solver state and
     ``state`` the model state at that time ``t``; ``crossing`` becomes the
     (values, state) of a step over which an event crossed, ``resize`` asks for
-    the stretch to go on at another step size, ``steps`` counts the steps
+    the stretch to go on at another step size from the last accepted state (a
+    steady step to redo at the contact step), ``steps`` counts the steps
     looked at. ``snapshot`` is ``None`` while the run goes on: the last
     accepted state is then read only when it is needed, from Exudyn's
-    start-of-step state (a step crossed an event, was to be redone, or failed)
-    or its present one (the run stopped to change the step there). A class
-    with slots, not a dict: it is read and written once a step.
+    start-of-step state (a step crossed an event, was to be redone, or
+    failed). A class with slots, not a dict: it is read and written once a
+    step.
     """
 
     __slots__ = ("previous", "snapshot", "t", "state", "crossing", "resize", "steps")
@@ -215,8 +216,10 @@ def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None, 
     Returns ``True`` if the step was accepted (no event crossed and, with a
     ``stepper``, the step kept; :class:`ContactDrivenSteps`), after which it is
     the new start (``watch``'s previous values, time and state; its snapshot
-    is read when needed). A ``False`` with ``watch.resize`` set asks for the
-    stretch to go on at ``stepper.current`` from the last accepted state.
+    is read when needed); when the stepper switches between its steps the run
+    goes on at the other one (:meth:`ExudynSystem.change_step`). A ``False``
+    with ``watch.resize`` set asks for the stretch to go on at
+    ``stepper.current`` from the last accepted state (a steady step redone).
     ``start`` is the snapshot the step started from if known (a single
     step), else Exudyn's start-of-step state is read.
     """
@@ -238,8 +241,10 @@ def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None, 
         watch.crossing = (values, state)
         return False
     recorder.add(state)
-    watch.previous, watch.snapshot, watch.t, watch.state, watch.resize = values, None, t_state, state, switch
-    return not switch
+    watch.previous, watch.snapshot, watch.t, watch.state = values, None, t_state, state
+    if switch:
+        system.change_step(t_state, stepper.current)
+    return True
 
 
 def _ramp_up(system, watch, step_size, halvings, phase, events, recorder):

@@ -462,6 +462,19 @@ class ExudynSystem(ItemBuilder):
         # its start-of-step configuration still holds the step before; returning False stops the run there
         return True if self._observer is None else self._observer(t)
 
+    def change_step(self, t: float, h: float):
+        """From inside a run (the observer at ``t``): the steps from now on are ``h`` long.
+
+        Exudyn's fixed step puts the end of step ``k`` at ``start + k h``: the run goes on as if it had started
+        at ``t`` (the same times as a new run from there), and the generalized-alpha recursion goes on. The
+        largest step is ``h`` too: Exudyn sets the step to it after every ten easy steps, adaptive or not.
+        """
+        iteration = self._solver.it
+        iteration.startTime, iteration.currentStepIndex = t, 0
+        iteration.currentStepSize = iteration.maxStepSize = h
+        # the Newton matrix M/(beta h^2) + ... depends on h
+        self.mbs.solverSignalJacobianUpdate = True
+
     def step(self, t: float, h: float) -> bool:
         """One generalized-alpha step from ``t`` to ``t + h``; ``False`` if Newton failed.
 
@@ -501,9 +514,7 @@ class ExudynSystem(ItemBuilder):
             detail = str(cause) if cause is not None else str(error).strip().splitlines()[0]
             cause = f"Exudyn stopped: {detail} (a stiffness, mass or step at the edge of its range?)"
             # the step that failed ends at Exudyn's present time; it began one step earlier
-            integration = self._simulation.timeIntegration
-            step = (integration.endTime - integration.startTime) / integration.numberOfSteps
-            failed_at = max(t, self.mbs.systemData.GetTime() - step)
+            failed_at = max(t, self.mbs.systemData.GetTime() - self._solver.it.currentStepSize)
             raise SimulationError(self.phase or "(start)", failed_at, cause) from error
 
     def run(self, t: float, end_time: float, observer, step_size: float | None = None) -> bool:
