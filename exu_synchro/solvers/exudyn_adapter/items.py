@@ -45,8 +45,10 @@ COMPILED_BODY_SIZE = 6
 
 #: modified Newton's Jacobian refresh threshold with guide contacts: Exudyn's 0.5 keeps a Jacobian from before a
 #: limit stop changed its contact state (measured: 8 iterations at a contraction of 0.18 per step after a pin node
-#: met a flank; the compiled Hertz connectors use it too); models without guide contacts keep Exudyn's default
-_GUIDE_CONTACT_JACOBIAN_REFRESH = 0.1
+#: met a flank; the compiled Hertz connectors use it too); at 0.1 the strikes of a disengaging stroke still took 6
+#: to 7 iterations at contractions of 0.03 to 0.1 (measured on the 1->6 run: 86,000 iterations and 5,400 Jacobians;
+#: at 0.03, 59,000 and 7,200, and 5 % less time, the same at 0.01); models without guide contacts keep Exudyn's default
+_GUIDE_CONTACT_JACOBIAN_REFRESH = 0.03
 
 
 def simulation_settings(settings: SolverSettings, end_time: float, steps: int, guide_contacts: bool):
