@@ -131,8 +131,9 @@ def _engage(case, index: int, integrator: str, options: dict, halvings: int, dis
     old, new = case.changes[index]
     (out_stroke, in_stroke), stage, out = disengaged
     in_case = case.stroke_case(index, in_stroke)
-    in_model = build_gearshift_model(in_case)
-    in_model.outputs = tuple(in_model.outputs) + flank_outputs(gearshift_parts(in_case))
+    in_parts = gearshift_parts(in_case)
+    in_model = build_gearshift_model(in_case, in_parts)
+    in_model.outputs = tuple(in_model.outputs) + flank_outputs(in_parts)
     steps = None
     if in_stroke.groove == out_stroke.groove:
         sign = in_stroke.direction / out_stroke.direction

@@ -146,7 +146,8 @@ class BackTaperSleeve:
 
     initial_phase = "held"
     report_phases = REPORT_PHASES
-    stacked_laws = False
+    #: the power and cone-torque laws also take stacked samples (columns of a history)
+    stacked_laws = True
     coordinate_names = ("x_s",)
 
     def __init__(self, case, parts, stage: DisengagementStage):
@@ -192,7 +193,7 @@ class BackTaperSleeve:
         """Work rate of the loaded flanks while pulling out (``back_taper_flanks``) [W]."""
         if phase != "pulling_out":
             return {}
-        return {"back_taper_flanks": self._sleeve_force(phase, t) * float(v[self.parts.xs])}
+        return {"back_taper_flanks": self._sleeve_force(phase, t) * v[self.parts.xs]}
 
     def cone_torque_on_gear(self, phase: str, t: float, q, v) -> float:
         """No cone in this stroke."""
@@ -250,14 +251,10 @@ class BackTaperSleeve:
 
 def flank_outputs(parts: GearshiftParts) -> tuple:
     """Loads of the drive and the return flank on every pin node [N]: the per-flank peaks and wear."""
-    pin = parts.pin
 
     @once_per_history
     def loads(history):
-        s, s_dot = parts.groove(history.time, history.positions.T, history.velocities.T)
-        drive, back = pin.node_loads(
-            history.positions[:, : parts.n_pin], s, history.velocities[:, : parts.n_pin], s_dot
-        )
+        drive, back = parts.history_node_loads(history)
         return {"drive": np.maximum(drive, 0.0), "return": np.maximum(back, 0.0)}
 
     return tuple(

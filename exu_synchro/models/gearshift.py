@@ -39,9 +39,10 @@ def gearshift_parts(case) -> GearshiftParts:
     return GearshiftParts(case, FIDELITIES[case.synchronizer.fidelity])
 
 
-def build_gearshift_model(case) -> PhaseModel:
-    """Build the phase model of a validated :class:`~exu_synchro.cases.gearshift.GearshiftCase`."""
-    parts = gearshift_parts(case)
+def build_gearshift_model(case, parts: GearshiftParts | None = None) -> PhaseModel:
+    """Build the phase model of a validated :class:`~exu_synchro.cases.gearshift.GearshiftCase` (from its
+    ``parts`` if already built: :func:`gearshift_parts`)."""
+    parts = parts or gearshift_parts(case)
     synchronizer = parts.synchronizer
     n = parts.size
     marks = MeshingState()
@@ -139,17 +140,7 @@ def gearshift_outputs(parts: GearshiftParts):
     first_engaged = pin.dof_index(int(engaged[0]), "w")
     radii = pin.node_radii(parts.case.cam.radius)
 
-    @once_per_history
-    def groove(history):
-        return parts.groove(history.time, history.positions.T, history.velocities.T)
-
-    @once_per_history
-    def node_loads(history):
-        s, s_dot = groove(history)
-        drive, back = pin.node_loads(
-            history.positions[:, : parts.n_pin], s, history.velocities[:, : parts.n_pin], s_dot
-        )
-        return drive, back
+    groove, node_loads = parts.history_groove, parts.history_node_loads
 
     @once_per_history
     def total_loads(history):

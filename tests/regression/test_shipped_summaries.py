@@ -49,6 +49,17 @@ and peak pin forces moved by 1e-12 to 5.5e-8 relative, strike counts stayed, the
 changes were of small numbers (energy balance residuals up to 3e-2 of themselves, the wear of the pin's
 unloaded tail nodes 1.3e-4); the other entries agreed to 1e-9. The key integrator_settings (the step or
 the tolerances a run used) was added to every entry the same day; nothing else differed.
+The 13 Exudyn gearshift entries were re-taken later on 2026-12-24 after two changes of the solver:
+modified Newton refreshes its Jacobian at a contraction of 0.03 with guide contacts (was 0.1), and
+the contact-driven step changes its step inside Exudyn's run (its generalized-alpha recursion goes
+on across a change instead of restarting). The nine shifts without a contact step moved within
+Newton's tolerance: times and peak pin forces by at most 1.3e-9 relative, energy balance residuals
+by up to 5.4e-5 of themselves, the normalized wear by 1e-7 of its maximum. The four constant-speed
+shifts (the contact-driven step): shift and synchronization times by 5e-9 to 3.5e-7 relative, peak
+pin force by at most 7.2e-7, 2 % more steps (3147-3727 instead of 3084-3662), energy balance
+residuals 1.2e-7 to 9.7e-6 (1.8e-6 to 7.0e-6 before), the normalized wear profiles by 1.3e-4
+(groove) and 2.9e-5 (pin) of their maxima, the latter on the pin's unloaded tail nodes (1e-4 of the
+maximum, 28 % of themselves); strike counts stayed; the other entries agreed to 1e-9.
 The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
