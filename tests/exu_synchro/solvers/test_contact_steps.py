@@ -139,3 +139,21 @@ def test_halving_the_settings_halves_both_steps():
     settings = SolverSettings(step_size=1e-4, contact_step_size=2e-5).halved(2)
     assert settings.step_size == pytest.approx(2.5e-5) and settings.contact_step_size == pytest.approx(5e-6)
     assert SolverSettings(step_size=1e-4).halved(1).contact_step_size is None
+
+
+def test_a_change_of_step_keeps_the_time_grid_of_a_run_started_there():
+    """The step changes inside Exudyn's run (ExudynSystem.change_step): the end of the ``k``-th step after a change
+    at ``t0`` is ``t0 + k h`` to the last bit, as in a run started at ``t0`` (Exudyn's fixed step computes its
+    times from the step index); no step grows back to the run's first step on its own (Exudyn sets the largest
+    step after ten easy steps)."""
+    history = run(bouncing_model(12e-3), CONTACT_STEP)
+    times = history.time[:-1]  # the last sample is the located end event
+    steps = np.diff(times)
+    fine = np.isclose(steps, CONTACT_STEP, rtol=1e-6)
+    assert np.all(fine | np.isclose(steps, STEADY_STEP, rtol=1e-6))
+    changes = np.flatnonzero(fine[1:] != fine[:-1]) + 1
+    assert changes.size >= 16
+    for start, stop in zip(np.r_[0, changes], np.r_[changes, steps.size]):
+        h = CONTACT_STEP if fine[start] else STEADY_STEP
+        expected = [k * h + times[start] for k in range(1, stop - start + 1)]
+        assert times[start + 1 : stop + 1].tolist() == expected
