@@ -46,9 +46,10 @@ import numpy as np
 
 from ..physics import back_taper
 from ..physics.clutch import ClutchRamp
+from ..physics.operations import ARRAY_OPS, SCALAR_OPS
 from .gearshift import gearshift_outputs
 from .gearshift_parts import GearshiftParts
-from .phases import CompiledForce, Constraint, Event, OutputSeries, Phase, PhaseModel, hold, once_per_history
+from .phases import CompiledForce, Constraint, Event, OutputSeries, Phase, PhaseModel, TimeLoad, hold, once_per_history
 
 __all__ = ["DisengagementStage", "BackTaperSleeve", "build_disengagement_model", "flank_outputs", "REPORT_PHASES"]
 
@@ -119,12 +120,15 @@ class DisengagementStage:
     def pull_out_force(self, t):
         """Axial force [N] that frees the sleeve at local time ``t`` (from the clutch command on): the back-taper
         closed form (floats or arrays)."""
+        return self.pull_out_law(t, SCALAR_OPS if isinstance(t, float) else ARRAY_OPS)
+
+    def pull_out_law(self, t, ops):
+        """:meth:`pull_out_force` in the operations ``ops`` (floats, arrays or Exudyn's symbolic time): the force
+        from the two knots of its ramp, held before and after them."""
         (start, end), (initial, final) = self._pull_out_ramp
-        if not isinstance(t, float):
-            return np.interp(t, (start, end), (initial, final))
-        if t >= end:  # a clutch already open (no ramp) included
+        if end <= start:  # a clutch already open: no ramp
             return final
-        return initial if t <= start else initial + (final - initial) * (t - start) / (end - start)
+        return initial + (final - initial) * ops.minimum(ops.maximum((t - start) / (end - start), 0.0), 1.0)
 
     def detent_law(self, q, v, ops=None):
         """Detent force on the sleeve [N] from its local position ``q[0]``: a CompiledForce law.
@@ -170,30 +174,36 @@ class BackTaperSleeve:
         """The detent as a compiled force of the neutral travel."""
         return (CompiledForce((self.parts.xs,), self.stage.detent_law, ("neutral_travel",), "detent"),)
 
+    def time_loads(self) -> tuple:
+        """The loaded flanks' resistance while pulling out, ``-F_pull(t)`` on the sleeve: a time load (its power
+        is booked as ``back_taper_flanks``)."""
+        return (
+            TimeLoad(
+                self.parts.xs,
+                lambda t, ops: -self.stage.pull_out_law(t, ops),
+                ("pulling_out",),
+                "back_taper_flanks",
+            ),
+        )
+
     def applies_forces(self, phase: str) -> bool:
-        """The flank force while pulling out; nothing while held or in neutral (the detent is compiled)."""
-        return phase == "pulling_out"
+        """Nothing in any phase: the pull-out force is a time load, the detent a compiled force."""
+        return False
 
     def phase_laws(self, phase: str):
-        """None: the pull-out force is a Python force, the detent a compiled force of its own."""
+        """None: no phase force (:meth:`applies_forces`)."""
         return None
 
-    def _sleeve_force(self, phase, t):
-        return -self.stage.pull_out_force(t) if phase == "pulling_out" else 0.0
-
     def force(self, phase: str, t: float, q, v) -> np.ndarray:
-        total = np.zeros(self.parts.size)
-        total[self.parts.xs] = self._sleeve_force(phase, t)
-        return total
+        """No phase force (:meth:`time_loads`, :meth:`compiled_forces`)."""
+        return np.zeros(self.parts.size)
 
     def add_jacobian(self, phase: str, t: float, q, v, d_q, d_v):
-        """Nothing: the pull-out force depends on time only."""
+        """Nothing: no phase force."""
 
     def powers(self, phase: str, t: float, q, v) -> dict[str, float]:
-        """Work rate of the loaded flanks while pulling out (``back_taper_flanks``) [W]."""
-        if phase != "pulling_out":
-            return {}
-        return {"back_taper_flanks": self._sleeve_force(phase, t) * v[self.parts.xs]}
+        """None of its own: the integrators book the time load's and the detent's."""
+        return {}
 
     def cone_torque_on_gear(self, phase: str, t: float, q, v) -> float:
         """No cone in this stroke."""
@@ -299,6 +309,7 @@ def build_disengagement_model(case, stage: DisengagementStage) -> PhaseModel:
         damping_matrix=damping,
         contacts=parts.flank_contacts(),
         compiled_forces=sleeve.compiled_forces(),
+        time_loads=sleeve.time_loads(),
         power_terms=lambda t, q, v, phase: parts.powers(phase, t, q, v),
         outputs=outputs + flank_outputs(parts),
         values=values,

@@ -21,7 +21,8 @@ Python call per step) while another evaluates the same law in Python
 (``GuideContacts.forces``, used by RADAU5 and the energy bookkeeping).
 ``Q_compiled`` comes from :class:`CompiledForce`: a force law on up to three
 coordinates written once against an operator namespace, acting in given
-phases, which the Exudyn adapter compiles to C++ in the same way.
+phases, which the Exudyn adapter compiles to C++ in the same way; a
+:class:`TimeLoad` is such a law of time alone on one coordinate.
 
 Events are scalar functions of the step result that end the phase when they
 rise through zero; they are located in time by the integrators (see
@@ -37,11 +38,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..physics.operations import ARRAY_OPS, SCALAR_OPS
 from .guide_contacts import GuideContacts
 from .jacobians import add_forward_difference_columns
 
 __all__ = [
     "CompiledForce",
+    "TimeLoad",
     "ConstraintTarget",
     "hold",
     "constant_rate",
@@ -109,6 +112,42 @@ class CompiledForce:
         """Power [W] of the force at stacked samples ``q``, ``v`` of shape (N, n)."""
         q, v = np.asarray(q), np.asarray(v)
         return np.sum(self.forces(q.T, v.T) * v.T[self._index], axis=0)
+
+
+@dataclass(frozen=True)
+class TimeLoad:
+    """A force on one coordinate that depends on time only, written once for Python and for compiling.
+
+    ``law(t, ops) -> force``: ``t`` a float (``ops`` :data:`~exu_synchro.physics.operations.SCALAR_OPS`), an
+    array of sample times (:data:`~exu_synchro.physics.operations.ARRAY_OPS`) or Exudyn's symbolic time (the
+    adapter's symbolic operations: a coordinate load whose load function is compiled to C++). It acts in the
+    listed ``phases`` only and adds nothing to the Jacobian.
+
+    Parameters
+    ----------
+    coordinate : int
+        The coordinate it acts on.
+    law : callable
+        See above.
+    phases : tuple of str
+        Phases in which the force acts.
+    name : str
+        Key of its power in the energy bookkeeping.
+    """
+
+    coordinate: int
+    law: Callable
+    phases: tuple
+    name: str
+
+    def add_force(self, t: float, total: np.ndarray) -> np.ndarray:
+        """Add the force at time ``t`` to ``total`` (length n) and return it."""
+        total[self.coordinate] += self.law(t, SCALAR_OPS)
+        return total
+
+    def power(self, t: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Power [W] of the force at the sample times ``t`` (N,) with the velocities ``v`` (N, n)."""
+        return self.law(np.asarray(t, dtype=float), ARRAY_OPS) * np.asarray(v)[:, self.coordinate]
 
 
 ConstraintTarget = Callable[[float, float, float], tuple]
@@ -295,6 +334,8 @@ class PhaseModel:
         Guide contacts acting in every phase.
     compiled_forces : sequence of CompiledForce, optional
         Forces acting in the phases each names.
+    time_loads : sequence of TimeLoad, optional
+        Forces of time alone acting in the phases each names.
     power_terms : callable, optional
         ``power_terms(t, q, v, phase) -> dict`` of named powers [W] of the
         phase forces, used for the energy balance (input power positive,
@@ -336,6 +377,7 @@ class PhaseModel:
     damping_matrix: np.ndarray | None = None
     contacts: Sequence[GuideContacts] = ()
     compiled_forces: Sequence[CompiledForce] = ()
+    time_loads: Sequence[TimeLoad] = ()
     power_terms: Callable | None = None
     stacked_power_terms: bool = False
     potential_energy: Callable | None = None
@@ -400,7 +442,8 @@ class PhaseModel:
         return np.array([self.constraints[name].row for name in names], dtype=float)
 
     def applied_force(self, phase: str, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """Applied generalized force of ``phase`` including guide contacts, compiled forces and linear parts."""
+        """Applied generalized force of ``phase`` including guide contacts, compiled forces, time loads and linear
+        parts."""
         force = self.phases[phase].force
         total = np.zeros(self.size) if force is None else np.array(force(t, q, v), dtype=float)
         for contacts in self.contacts:
@@ -408,6 +451,9 @@ class PhaseModel:
         for compiled in self.compiled_forces:
             if phase in compiled.phases:
                 compiled.add_force(q, v, total)
+        for load in self.time_loads:
+            if phase in load.phases:
+                load.add_force(t, total)
         return total - self.stiffness_matrix @ q - self.damping_matrix @ v
 
     def force_jacobian(self, phase: str, t: float, q: np.ndarray, v: np.ndarray):

@@ -218,6 +218,9 @@ class Recorder:
         for compiled in model.compiled_forces:
             if phase in compiled.phases:
                 powers[compiled.name] = powers.get(compiled.name, 0.0) + compiled.power(q, v)
+        for load in model.time_loads:
+            if phase in load.phases:
+                powers[load.name] = powers.get(load.name, 0.0) + load.power(t, v)
         constraints = np.zeros(t.size)
         for name in sorted(set().union(*multipliers)):
             constraints += columns[name] * (v @ self._rows[name])

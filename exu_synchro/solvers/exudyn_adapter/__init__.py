@@ -20,7 +20,9 @@
   (the Hertz line contact), one ``CoordinateSpringDamper`` per contact whose spring force is the law compiled,
 - per :class:`~exu_synchro.models.phases.CompiledForce`: a massless copy of its coordinates (a ``NodePoint`` tied
   to them by ``CoordinateConstraint`` objects) and a ``CartesianSpringDamper`` on the copy whose spring force is the
-  compiled law, active in the force's phases (a law on the 40-coordinate body could not be compiled).
+  compiled law, active in the force's phases (a law on the 40-coordinate body could not be compiled),
+- per :class:`~exu_synchro.models.phases.TimeLoad`: a ``LoadCoordinate`` on its body coordinate whose load function
+  is the law of time compiled, times the load's value (1 in the load's phases, 0 elsewhere).
 
 Compiled items call no Python per step (the driven guide's constraint functions excepted). Exudyn's notes printed
 on import are kept out of the user's output (a setting that changes a run is passed on as a warning), and no window

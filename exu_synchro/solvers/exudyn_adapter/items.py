@@ -310,6 +310,20 @@ class ItemBuilder:
         self._copies.append((coordinates, node))
         return copy
 
+    def _add_time_load(self, load):
+        """A coordinate load whose compiled load function is the law of time: ``load * law(t)``, the load parameter
+        1 in the load's phases and 0 elsewhere (:meth:`ExudynSystem.activate`); returns the load item."""
+        mbs = self.mbs
+        item = mbs.AddLoad(items.LoadCoordinate(markerNumber=self._body_coordinate_marker(load.coordinate), load=0.0))
+
+        def load_function(mbs, t, load_value):
+            return load_value * load.law(t, _SYMBOLIC_OPS)
+
+        function = CreateSymbolicUserFunction(mbs, load_function, "loadUserFunction", item)
+        mbs.SetLoadParameter(item, "loadUserFunction", function)
+        self._symbolic_functions.append(function)
+        return item
+
     def _body_coordinate_marker(self, index: int):
         """A marker on body coordinate ``index`` (on the body node that holds it)."""
         node, coordinate = self._coordinate_nodes[index]

@@ -151,6 +151,8 @@ class ExudynSystem(ItemBuilder):
         self._compiled = [
             self._add_compiled_force(compiled, ground, ground_coordinate) for compiled in model.compiled_forces
         ]
+        #: (load item, its TimeLoad) per time load
+        self._time_loads = [(self._add_time_load(load), load) for load in model.time_loads]
         with_phase_laws = [name for name, phase in model.phases.items() if isinstance(phase.force, PhaseLaws)]
         #: the object whose force function carries the compiled phase laws: the body, or (a longer model) a massless
         #: copy of the coordinates the laws act on, whose body coordinates are then ``_law_coordinates``
@@ -274,6 +276,8 @@ class ExudynSystem(ItemBuilder):
         self._attach_callbacks(phase)
         for connector, compiled in self._compiled:
             self.mbs.SetObjectParameter(connector, "activeConnector", phase in compiled.phases)
+        for item, load in self._time_loads:
+            self.mbs.SetLoadParameter(item, "load", 1.0 if phase in load.phases else 0.0)
         # only a moving target needs its offset written before every step
         constraints = self.model.constraints
         self._moving = [
