@@ -128,11 +128,11 @@ class TimeLoad:
     coordinate : int
         The coordinate it acts on.
     law : callable
-        See above.
+        ``law(t, ops)``, above.
     phases : tuple of str
-        Phases in which the force acts.
+        The phases with the load on (off in all others).
     name : str
-        Key of its power in the energy bookkeeping.
+        The name its work is booked under.
     """
 
     coordinate: int
