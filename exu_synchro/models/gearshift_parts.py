@@ -55,6 +55,7 @@ from ..physics.gearbox import Gearbox
 from .cam_drive import cam_drive
 from .contact_laws import LineContactFlanks
 from .guide_contacts import GuideContacts
+from .phases import once_per_history
 
 __all__ = ["GearshiftParts", "force_phase"]
 
@@ -78,8 +79,10 @@ class GearshiftParts:
 
     def __init__(self, case, synchronizer_type):
         self.case = case
-        #: (the history last evaluated, its shared series by name): :meth:`_once`
-        self._history_values = (None, {})
+        #: groove and flank loads at a history's samples, computed once per history and shared by the result
+        #: series (:meth:`_history_groove`, :meth:`_history_node_loads`)
+        self.history_groove = once_per_history(self._history_groove)
+        self.history_node_loads = once_per_history(self._history_node_loads)
         pin_case = case.pin
         section = PinSection(
             radius=pin_case.radius,
@@ -173,30 +176,16 @@ class GearshiftParts:
         """
         return self.cam.groove(t, q, v)
 
-    def history_groove(self, history):
-        """Groove centre positions and speeds at the samples of ``history`` (once per history)."""
-        positions, velocities = history.positions.T, history.velocities.T
-        return self._once(history, "groove", lambda: self.groove(history.time, positions, velocities))
+    def _history_groove(self, history):
+        """Groove centre positions and speeds at the samples of ``history``."""
+        return self.groove(history.time, history.positions.T, history.velocities.T)
 
-    def history_node_loads(self, history):
-        """``(drive, return)`` flank loads [N] on every pin node at the samples of ``history``, shape (N, nodes),
-        once per history: the contact force, the per-flank loads and the wear read the same arrays."""
-
-        def loads():
-            s, s_dot = self.history_groove(history)
-            n = self.n_pin
-            return self.pin.node_loads(history.positions[:, :n], s, history.velocities[:, :n], s_dot)
-
-        return self._once(history, "node_loads", loads)
-
-    def _once(self, history, name: str, compute):
-        # the last history only, by identity (a model's result series are evaluated one history at a time)
-        if self._history_values[0] is not history:
-            self._history_values = (history, {})
-        values = self._history_values[1]
-        if name not in values:
-            values[name] = compute()
-        return values[name]
+    def _history_node_loads(self, history):
+        """``(drive, return)`` flank loads [N] on every pin node at the samples of ``history``, shape (N, nodes):
+        the contact force, the per-flank loads and the wear read the same arrays."""
+        s, s_dot = self.history_groove(history)
+        n = self.n_pin
+        return self.pin.node_loads(history.positions[:, :n], s, history.velocities[:, :n], s_dot)
 
     def flank_contacts(self) -> tuple:
         """The flanks as guide contacts of the engaged ``w`` DOFs: linear (Exudyn's limit stops) or the Hertz line

@@ -235,7 +235,7 @@ def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None, 
             watch.snapshot = start if start is not None else system.saved_step_start(watch.t)
             watch.resize = True
             return False
-    values = [event.function(state) for event in events]
+    values = event_values(events, state)
     if any_crossed(values, watch.previous):
         watch.snapshot = start if start is not None else system.saved_step_start(watch.t)
         watch.crossing = (values, state)
