@@ -22,10 +22,11 @@ import contextlib
 import inspect
 import math
 import shlex
+import sys
 import warnings
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from .cases import CaseError, load_case
 from .cases.loader import case_source
@@ -199,6 +200,26 @@ def _with_partial_result(error: SimulationError, case, model, history, samples: 
     return error
 
 
+#: the BLAS libraries found, and the number of imported modules when they were looked for (:func:`_one_blas_thread`)
+_blas_libraries: tuple[ThreadpoolController | None, int] = (None, 0)
+
+
+def _one_blas_thread():
+    """A context that runs the BLAS libraries on one thread.
+
+    Finding the loaded libraries takes ~1 ms (threadpoolctl walks every
+    shared object of the process), a percent of a shift on the fast path:
+    they are looked for again only when modules were imported since (a
+    library such as scipy's BLAS is loaded by an import).
+    """
+    global _blas_libraries
+    controller, modules = _blas_libraries
+    if controller is None or modules != len(sys.modules):
+        controller = ThreadpoolController()
+        _blas_libraries = controller, len(sys.modules)
+    return controller.limit(limits=1, user_api="blas")
+
+
 def reproducing_command(case, integrator: str) -> str | None:
     """``exu-synchro run FILE --integrator NAME`` when the case is its file unchanged (same digest), else None."""
     source = case_source(case)
@@ -239,7 +260,7 @@ def simulate(case, integrator: str = "exudyn", **options):
     command = None if changing else reproducing_command(case, integrator)
     # one BLAS thread: a multithreaded BLAS sums in an order that depends on the thread count
     try:
-        with threadpool_limits(limits=1, user_api="blas"):
+        with _one_blas_thread():
             result = _simulate_until_balanced(case, integrator, options)
     except SimulationError as error:
         if error.result is not None:

@@ -56,9 +56,9 @@ class ContactDrivenSteps:
         self.enabled = fine is not None and fine < self.steady and bool(model.contacts)
         self.fine = fine if self.enabled else self.steady
         self.current = self.fine
-        #: (contact coordinates, guide coordinate, half backlash) per guide contacts
+        #: (contact coordinates then the guide coordinate, half backlash) per guide contacts
         self._groups = [
-            (np.asarray(contacts.coordinates, dtype=int), guide, 0.5 * contacts.backlash)
+            (np.asarray((*contacts.coordinates, guide), dtype=int), 0.5 * contacts.backlash)
             for contacts, guide in zip(model.contacts, guide_indices)
         ]
         self._last_near = self._last_look = 0.0
@@ -83,15 +83,17 @@ class ContactDrivenSteps:
         """Contact states and the time until the first would change at the present rates (linear).
 
         Plain floats: on the ~20 contacts of a pin a loop is faster than numpy's per-call overhead (a
-        vectorized look measured 1.5 times slower), and comparisons instead of ``min`` and ``abs`` calls
-        (the same numbers: ``|g| - b/2 > 0`` exactly when ``|g| > b/2``).
+        vectorized look measured 1.5 times slower; one ``take`` of the contacts and their guide, 0.5 us
+        faster than subtracting in numpy), and comparisons instead of ``min`` and ``abs`` calls (the same
+        numbers: ``|g| - b/2 > 0`` exactly when ``|g| > b/2``).
         """
         touching, soonest = [], float("inf")
         touches = touching.append
-        for coordinates, guide, half in self._groups:
-            gaps = (positions.take(coordinates) - positions[guide]).tolist()
-            rates = (velocities.take(coordinates) - velocities[guide]).tolist()
-            for gap, rate in zip(gaps, rates):
+        for coordinates, half in self._groups:
+            *contact_positions, guide_position = positions.take(coordinates).tolist()
+            *contact_rates, guide_rate = velocities.take(coordinates).tolist()
+            for contact_position, contact_rate in zip(contact_positions, contact_rates):
+                gap, rate = contact_position - guide_position, contact_rate - guide_rate
                 if gap > half or gap < -half:
                     touches(True)
                     # touching: the penetration, if receding

@@ -25,7 +25,6 @@ from .settings import SolverSettings
 from .switching import (
     any_crossed,
     call_entry_hook,
-    check_finite,
     count_switch,
     crossed,
     entry_multipliers,
@@ -35,7 +34,10 @@ from .switching import (
     project_velocities,
 )
 
-__all__ = ["integrate_exudyn", "MAX_STEP_HALVINGS"]
+__all__ = ["integrate_exudyn", "MAX_STEP_HALVINGS", "FINITE_CHECK_STEPS"]
+
+#: the recorded states are checked for NaN and infinities every this many steps, and whenever a run of steps stops
+FINITE_CHECK_STEPS = 32
 
 
 def integrate_exudyn(
@@ -88,6 +90,7 @@ def integrate_exudyn(
         event = fired_at_entry(model, state)
         if event is not None:
             switches_here = count_switch(switches_here, phase, t)
+            recorder.verify_finite()
             recorder.end_phase(t, event.name)
             phase, jump = fire(event, phase, t, state, recorder)
             if jump is not None:
@@ -114,6 +117,7 @@ def integrate_exudyn(
             _ramp_up(system, watch, stepper.current, settings.ramp_up_halvings, phase, events, recorder)
         while watch.crossing is None:
             converged = system.run(watch.t, model.end_time, observe, stepper.current)
+            recorder.verify_finite()
             if watch.crossing is not None:
                 break
             if watch.resize:
@@ -150,6 +154,7 @@ def integrate_exudyn(
         steps += extra_steps
         t += h_event
         recorder.add(state)
+        recorder.verify_finite()
         recorder.end_phase(t, events[index].name)
         phase, jump = fire(events[index], phase, t, state, recorder)
         if jump is not None:
@@ -225,7 +230,6 @@ def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None, 
     """
     watch.steps += 1
     state, full = system.observed_state(t_state, phase)
-    check_finite(state)
     # a steady step in which a contact changed is redone first: an event in it is then located at the fine step
     if stepper is None:
         switch = False
@@ -241,6 +245,8 @@ def _accept_step(system, watch, t_state, phase, events, recorder, stepper=None, 
         watch.crossing = (values, state)
         return False
     recorder.add(state)
+    if not watch.steps % FINITE_CHECK_STEPS:
+        recorder.verify_finite()
     watch.previous, watch.snapshot, watch.t, watch.state = values, None, t_state, state
     if switch:
         system.change_step(t_state, stepper.current)

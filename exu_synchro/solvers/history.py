@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import math
 import time
 from dataclasses import dataclass, field, replace
 
@@ -180,6 +181,8 @@ class Recorder:
         self.impulsive_loss = 0.0
         # sample indices at which an integral of the powers starts (phase entries)
         self._integral_starts: list[int] = []
+        #: number of samples found finite by :meth:`verify_finite`
+        self._verified = 0
         self._has_damping = bool(np.any(model.damping_matrix))
         self._rows = {name: np.asarray(c.row, dtype=float) for name, c in model.constraints.items()}
         recorders = _RECORDERS.get()
@@ -282,6 +285,38 @@ class Recorder:
         self.positions.append(state.q)
         self.velocities.append(state.v)
         self.multipliers.append(state.multipliers)
+
+    def verify_finite(self):
+        """Raise :class:`SimulationError` at the first sample since the last call that is not finite.
+
+        The Exudyn path calls it every few dozen steps and whenever a run of
+        steps stops, instead of looking at every step (2 us a step, a few
+        per cent of a run; Exudyn's Newton does not converge on a state that
+        is not finite, so this is a second guard). The error names the phase
+        and the time of the first such sample, which is dropped with the
+        samples after it: the partial history ends at the last finite state.
+        """
+        start, count = self._verified, len(self.time)
+        if start == count:
+            return
+        rows = np.concatenate(self.positions[start:] + self.velocities[start:])
+        multipliers = self.multipliers[start:]
+        if np.isfinite(rows).all() and all(math.isfinite(value) for m in multipliers for value in m.values()):
+            self._verified = count
+            return
+        first = next(
+            index
+            for index in range(start, count)
+            if not (
+                np.isfinite(self.positions[index]).all()
+                and np.isfinite(self.velocities[index]).all()
+                and all(math.isfinite(value) for value in self.multipliers[index].values())
+            )
+        )
+        phase, time_s = self.phases[int(self.phase_index[first])].name, self.time[first]
+        for samples in (self.time, self.positions, self.velocities, self.multipliers):
+            del samples[first:]
+        raise SimulationError(phase, time_s, "the state became NaN or infinite (step too large for a stiff law?)")
 
     @property
     def phase_index(self) -> np.ndarray:

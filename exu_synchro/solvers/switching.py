@@ -123,8 +123,10 @@ def entry_multipliers(
 
 
 def check_finite(state: StepState):
+    """Raise :class:`SimulationError` if ``state`` is not finite (RADAU5, every sample; the Exudyn path checks its
+    recorded samples in batches, :meth:`~exu_synchro.solvers.history.Recorder.verify_finite`)."""
     # q . v is NaN or infinite as soon as one entry of q or v is (or beyond 1e154, a failure too);
-    # ndarray.dot takes half the time of @ on a few entries (measured: 2.6 against 5.8 us, once per step)
+    # ndarray.dot takes half the time of @ on a few entries (measured: 2.6 against 5.8 us)
     total = float(state.q.dot(state.v)) + sum(state.multipliers.values())
     if not math.isfinite(total):
         raise SimulationError(

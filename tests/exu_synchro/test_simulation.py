@@ -3,12 +3,14 @@ and leaves its partial result (the series up to the failure, marked failed)."""
 
 import math
 import pickle
+import sys
+import types
 import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
-from threadpoolctl import threadpool_limits
+from threadpoolctl import threadpool_info, threadpool_limits
 
 from exu_synchro import simulate
 from exu_synchro import simulation as simulation_module
@@ -19,6 +21,8 @@ from exu_synchro.models.phases import Event, Phase, PhaseModel
 from exu_synchro.models.synchronizer_laws import SynchronizerLaws
 from exu_synchro.results.energy import energy_residual, largest_phase_residual, phase_residuals
 from exu_synchro.solvers import SimulationError, integrate
+from exu_synchro.solvers.exudyn_adapter import ExudynSystem
+from exu_synchro.solvers.history import failures_carry_history
 
 
 def _case(data):
@@ -164,6 +168,23 @@ def test_a_failed_run_pickles_with_its_message_not_its_history(case_data):
     assert copy.history is None and copy.result is None
 
 
+def test_blas_runs_on_one_thread_and_libraries_are_looked_for_again_after_an_import(monkeypatch):
+    def blas_threads():
+        return {info["num_threads"] for info in threadpool_info() if info["user_api"] == "blas"}
+
+    with threadpool_limits(limits=2, user_api="blas"):
+        callers = blas_threads()
+        with simulation_module._one_blas_thread():
+            assert blas_threads() == {1}
+        controller = simulation_module._blas_libraries[0]
+        with simulation_module._one_blas_thread():
+            assert simulation_module._blas_libraries[0] is controller  # nothing imported since: the same libraries
+        monkeypatch.setitem(sys.modules, "a_module_imported_since", types.ModuleType("a_module_imported_since"))
+        with simulation_module._one_blas_thread():
+            assert simulation_module._blas_libraries[0] is not controller
+        assert blas_threads() == callers
+
+
 def test_results_do_not_depend_on_the_callers_blas_threads(case_data):
     """RADAU5's Newton solves go through BLAS; simulate pins one thread, so the caller's setting is irrelevant."""
     case = _case(case_data("generic_synchronizer"))
@@ -216,3 +237,25 @@ def test_every_shipped_alternative_closes_the_balance(case_data, name, variant):
     result = simulate(_case(data))
     assert result.metrics["energy_balance_error"] <= data["simulation"].get("energy_balance_tolerance", 1e-3)
     assert result.metrics["step_halvings"] == 0
+
+
+def test_a_state_that_is_not_finite_fails_the_exudyn_run_at_its_own_time(monkeypatch):
+    """The Exudyn path checks the recorded states in batches (every few dozen steps and when a run of steps
+    stops): a state made NaN from 10 ms on fails the run at the first such state, not at the batch's end."""
+    observed = ExudynSystem.observed_state
+
+    def poisoned(system, t, phase):
+        state, full = observed(system, t, phase)
+        if t > 0.01:
+            state.q = np.full_like(state.q, np.nan)
+        return state, full
+
+    monkeypatch.setattr(ExudynSystem, "observed_state", poisoned)
+    phases = {"push": Phase("push", (), lambda t, q, v: np.array([1.0]), (Event("far", lambda s: s.q[0] - 1.0, None),))}
+    model = PhaseModel(["x"], np.eye(1), [0.0], [0.0], {}, phases, "push", 0.1)
+    step = 1e-4  # the settings' default step
+    with pytest.raises(SimulationError, match="NaN or infinite") as failure, failures_carry_history():
+        integrate(model, "exudyn")
+    assert failure.value.phase == "push"
+    assert failure.value.time == pytest.approx(0.01 + step, abs=0.5 * step)
+    assert failure.value.history.time[-1] == pytest.approx(0.01, abs=0.5 * step)

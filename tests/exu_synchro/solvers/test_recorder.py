@@ -1,15 +1,19 @@
-"""The recorder's multipliers: one column per constraint, from samples whose active constraints change.
+"""The recorder's multipliers, and its check of the samples for NaN and infinities.
 
 The recorder reads the multipliers of a run of samples with the same active
 constraints in one array. The columns must be those of a lookup sample by
-sample, whatever the order in which a sample names its constraints.
+sample, whatever the order in which a sample names its constraints. The
+Exudyn path checks its samples in batches: the first sample that is not
+finite must be the one named, whatever the batch.
 """
+
+import math
 
 import numpy as np
 import pytest
 
 from exu_synchro.models.phases import Constraint, Phase, PhaseModel, StepState
-from exu_synchro.solvers.history import IntegratorStats, Recorder
+from exu_synchro.solvers.history import IntegratorStats, Recorder, SimulationError
 
 #: multipliers of consecutive samples: none, one, two in either order, another one, none again
 SAMPLES = (
@@ -52,3 +56,27 @@ def test_the_history_has_each_constraints_multiplier_at_every_sample():
     power = [sum(sample.get(name, 0.0) * speed for name, speed in zip("abc", velocities)) for sample in SAMPLES]
     expected = sum(0.05 * (left + right) for left, right in zip(power[:-1], power[1:]))
     assert history.supplied_work["constraints"] == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("field", ["q", "v", "multiplier"])
+def test_verify_finite_names_the_first_sample_that_is_not_finite_and_drops_it(field):
+    """Samples 0-4 finite, 5 and 6 with a NaN or an infinity in one field: the error names sample 5's time and
+    phase, and the samples left end at sample 4; finite samples pass, and are not looked at again."""
+    recorder = Recorder(three_constraint_model(), "exudyn")
+    recorder.begin_phase("p", 0.0)
+    for index in range(7):
+        q, v, multipliers = np.zeros(3), np.ones(3), {"a": 1.0}
+        bad = {5: math.nan, 6: math.inf}.get(index)
+        if bad is not None:
+            if field == "multiplier":
+                multipliers = {"a": bad}
+            else:
+                (q if field == "q" else v)[1] = bad
+        recorder.add(StepState(0.1 * index, q, v, multipliers, "p"))
+        if index == 2:
+            recorder.verify_finite()  # samples 0-2 are finite
+    with pytest.raises(SimulationError, match="NaN or infinite") as failure:
+        recorder.verify_finite()
+    assert failure.value.phase == "p" and failure.value.time == pytest.approx(0.5)
+    assert recorder.time == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4])
+    recorder.verify_finite()  # what is left is finite
