@@ -60,6 +60,12 @@ pin force by at most 7.2e-7, 2 % more steps (3147-3727 instead of 3084-3662), en
 residuals 1.2e-7 to 9.7e-6 (1.8e-6 to 7.0e-6 before), the normalized wear profiles by 1.3e-4
 (groove) and 2.9e-5 (pin) of their maxima, the latter on the pin's unloaded tail nodes (1e-4 of the
 maximum, 28 % of themselves); strike counts stayed; the other entries agreed to 1e-9.
+The 13 Exudyn gearshift entries were re-taken on 2026-12-24 (twelfth session) when the pin body's
+matrices went to Exudyn as sparse triplets (they were dense; another order of the sums): shift and
+synchronization times moved by at most 1.1e-10 relative, peak pin forces by 1.2e-10, the pin force at
+ring contact by 1.5e-9; step and strike counts stayed; energy balance residuals moved by up to 1.5e-2
+of themselves (3->4 constant speed: 1.153e-7 -> 1.136e-7), node peak loads and wear by up to 1.4e-4
+of themselves (the rattling constant-speed shifts' unloaded tail nodes); the other entries agreed to 1e-9.
 The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two

@@ -4,7 +4,9 @@
 
 - ``NodeGenericODE2`` nodes holding the generalized coordinates in contiguous blocks (every guide-contact
   coordinate begins a block, no constraint row spans two) and one ``ObjectGenericODE2`` on them with the constant
-  mass, stiffness and damping matrices; its ``forceUserFunction`` is, per phase, none, the phase's
+  mass, stiffness and damping matrices (sparse triplets for a body of 16 coordinates or more whose matrices are at
+  most a quarter non-zero, a pin on a fork: Exudyn multiplies dense ones entry by entry); its
+  ``forceUserFunction`` is, per phase, none, the phase's
   :class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled to an Exudyn symbolic expression (models of up to
   six coordinates: longer symbolic vectors abort Exudyn) or a Python callback of the phase's ``force``; a longer
   model whose PhaseLaws act on six coordinates or fewer gets them compiled on a massless copy of those coordinates

@@ -5,7 +5,8 @@ items: a guide coordinate per :class:`~exu_synchro.models.guide_contacts.GuideCo
 or tied to its driver coordinate) with one limit-stop connector per contact (a spring-damper with the compiled
 law when the contacts have a nonlinear one), a connector on a massless copy
 per :class:`~exu_synchro.models.phases.CompiledForce`, and a phase's
-:class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled into the body's force function.
+:class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled into the body's force function. The body's
+matrices go to Exudyn dense or as sparse triplets (:func:`is_sparse`).
 """
 
 from __future__ import annotations
@@ -27,13 +28,53 @@ with contextlib.redirect_stdout(_import_notes):
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
     from exudyn.itemInterface import userFunctionArgsDict
 
-__all__ = ["COMPILED_BODY_SIZE", "ItemBuilder", "simulation_settings", "exu", "items"]
+__all__ = [
+    "COMPILED_BODY_SIZE",
+    "ItemBuilder",
+    "SPARSE_BODY_FILL",
+    "SPARSE_BODY_SIZE",
+    "is_sparse",
+    "simulation_settings",
+    "triplets",
+    "exu",
+    "items",
+]
 
 # EXUDYN_SUPPRESS_UI_WINDOW_OPEN's effect without its note and its switch of the user's matplotlib backend to Agg
 exu.special.userInterface.SuppressAll(True)
 for _note in _import_notes.getvalue().splitlines():
     if _note.strip() and "EXUDYN_SUPPRESS_UI_WINDOW_OPEN" not in _note:
         warnings.warn(f"Exudyn: {_note.strip().removeprefix('NOTE: ')}", stacklevel=1)
+
+
+#: the body's matrices go to Exudyn as sparse triplets when at most this share of their entries is non-zero
+SPARSE_BODY_FILL = 0.25
+#: ... and the body has at least this many coordinates (a synchronizer's five run faster dense)
+SPARSE_BODY_SIZE = 16
+
+
+def is_sparse(matrices) -> bool:
+    """Whether the body's matrices are stored as triplets (:data:`SPARSE_BODY_FILL`, :data:`SPARSE_BODY_SIZE`).
+
+    Exudyn multiplies a dense body matrix by a vector entry by entry, three times in every Newton residual
+    (``M a``, ``K q``, ``D v``); a pin on a fork has an eighth of its 1600 entries non-zero, and the triplets
+    take a fifth of the Exudyn run's time off (the 2->3 shift's bare model: 0.065 s against 0.082 s).
+    """
+    pattern = np.zeros(np.shape(matrices[0]), dtype=bool)
+    for matrix in matrices:
+        pattern |= np.asarray(matrix) != 0.0
+    return len(pattern) >= SPARSE_BODY_SIZE and np.count_nonzero(pattern) <= SPARSE_BODY_FILL * pattern.size
+
+
+def triplets(matrix) -> exu.MatrixContainer:
+    """``matrix`` as an Exudyn matrix of sparse triplets (row, column, value of each non-zero entry)."""
+    matrix = np.asarray(matrix, dtype=float)
+    rows, columns = np.nonzero(matrix)
+    container = exu.MatrixContainer()
+    container.SetWithSparseMatrix(
+        np.column_stack((rows, columns, matrix[rows, columns])), matrix.shape[0], matrix.shape[1], False
+    )
+    return container
 
 
 #: the operations of guide motions and compiled laws as Exudyn symbolic expressions

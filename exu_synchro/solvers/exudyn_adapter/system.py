@@ -17,7 +17,7 @@ from ...models.phases import StepState, hold
 from ..history import SimulationError
 from ..settings import SolverSettings
 from ..switching import project_velocities
-from .items import COMPILED_BODY_SIZE, ItemBuilder, exu, items, simulation_settings
+from .items import COMPILED_BODY_SIZE, ItemBuilder, exu, is_sparse, items, simulation_settings, triplets
 
 __all__ = ["ExudynSystem", "SolverSettings"]
 
@@ -107,19 +107,23 @@ class ExudynSystem(ItemBuilder):
         ]
         ground = mbs.AddNode(items.NodePointGround())
         ground_marker = mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=ground))
+        matrices = (model.mass_matrix, model.stiffness_matrix, model.damping_matrix)
+        #: the body's matrices are sparse triplets (its Jacobian callbacks then return triplets too)
+        self._sparse_body = is_sparse(matrices)
+        body_matrix = triplets if self._sparse_body else np.asarray
         self._body = mbs.AddObject(
             items.ObjectGenericODE2(
                 nodeNumbers=self._body_nodes,
-                massMatrix=model.mass_matrix,
-                stiffnessMatrix=model.stiffness_matrix,
-                dampingMatrix=model.damping_matrix,
+                massMatrix=body_matrix(model.mass_matrix),
+                stiffnessMatrix=body_matrix(model.stiffness_matrix),
+                dampingMatrix=body_matrix(model.damping_matrix),
             )
         )
         self._with_user_function = with_user_function
         #: the (force, Jacobian) callbacks attached to each object that carries them (None = none)
         self._callbacks = {}
         #: what the body's Jacobian callback returns when no law of the phase acts on it (K and D are Exudyn's)
-        self._no_force_jacobian = np.zeros((n, n))
+        self._no_force_jacobian = body_matrix(np.zeros((n, n)))
         self._phase_force = None
         self._constraint_objects = {}
         block_markers = [mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=node)) for node in self._body_nodes]
@@ -213,8 +217,10 @@ class ExudynSystem(ItemBuilder):
         n, jacobian = self.model.size, self.model.phases[self.phase].jacobian
         coordinates = self._law_coordinates
         if coordinates is None or self.phase not in self._compiled_phase_forces:
+            # the body's own Jacobian, in the body's format
             d_q, d_v = jacobian(t, np.fromiter(q, float, n), np.fromiter(q_t, float, n))
-            return -(factor_q * d_q + factor_v * d_v)
+            body_jacobian = -(factor_q * d_q + factor_v * d_v)
+            return triplets(body_jacobian) if self._sparse_body else body_jacobian
         # the law copy's block of the model's Jacobian, at the copy's coordinates in the present iterate
         data = self.mbs.systemData
         positions, velocities = data.GetODE2Coordinates()[:n], data.GetODE2Coordinates_t()[:n]
