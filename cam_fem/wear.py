@@ -264,18 +264,27 @@ def accumulate_wear(
         edges = np.linspace(lo, hi, int(groove_bins) + 1)
     else:
         edges = np.asarray(groove_bins, dtype=float)
-    groove_map = np.zeros((edges.size - 1, p.shape[1]))
+    bins, nodes = edges.size - 1, p.shape[1]
     lo = np.minimum(theta[:-1], theta[1:])
     hi = np.maximum(theta[:-1], theta[1:])
     width = hi - lo
-    sweeping = width > 0.0
-    if np.any(sweeping):
-        overlap = np.minimum(hi[sweeping, None], edges[None, 1:]) - np.maximum(lo[sweeping, None], edges[None, :-1])
-        fraction = np.clip(overlap, 0.0, None) / width[sweeping, None]  # (nk, nb)
-        groove_map += fraction.T @ incr[sweeping]
-    if np.any(~sweeping):
-        idx = np.clip(np.searchsorted(edges, lo[~sweeping], side="right") - 1, 0, edges.size - 2)
-        np.add.at(groove_map, idx, incr[~sweeping])
+    # a step that stays inside one bin (most steps: a bin spans many) puts all its wear there, as does a step
+    # at rest; a step across bin edges shares it by the overlaps of its sweep
+    first_bin = np.searchsorted(edges, lo, side="right") - 1
+    last_bin = np.searchsorted(edges, hi, side="right") - 1
+    inside = (first_bin == last_bin) & (first_bin >= 0) & (first_bin < bins)
+    whole = (width == 0.0) | inside
+    # a step at rest beyond the edges goes to the outermost bin
+    bin_index = np.clip(first_bin[whole], 0, bins - 1)
+    flat_index = (bin_index[:, None] * nodes + np.arange(nodes)).ravel()
+    # (bincount gives integers when no step stays inside a bin)
+    groove_map = np.bincount(flat_index, weights=incr[whole].ravel(), minlength=bins * nodes).astype(float)
+    groove_map = groove_map.reshape(bins, nodes)
+    across = ~whole
+    if np.any(across):
+        overlap = np.minimum(hi[across, None], edges[None, 1:]) - np.maximum(lo[across, None], edges[None, :-1])
+        fraction = np.clip(overlap, 0.0, None) / width[across, None]  # (steps across edges, nb)
+        groove_map += fraction.T @ incr[across]
     return WearResult(
         pin=pin,
         pin_history=history,

@@ -65,6 +65,34 @@ def test_standing_cam_and_uniform_sweep():
     assert res.groove_uniformity == pytest.approx(1.0)
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_groove_map_is_the_step_by_step_share_of_each_sweep(seed):
+    """Each step's wear goes to the bins its cam-angle sweep crosses, in proportion to the overlaps (a step
+    at rest: all to its bin). Random histories with rests, steps landing on bin edges, steps across several
+    bins and angles beyond the given edges, against that rule applied step by step."""
+    rng = np.random.default_rng(seed)
+    count, nodes = 400, 3
+    t = np.cumsum(rng.uniform(1e-5, 1e-4, count))
+    steps = rng.choice([0.0, 0.01, 0.05, 0.3], count) * rng.choice([-1.0, 1.0], count)
+    theta = np.round(np.cumsum(steps), 2)  # on the edges' 0.01 grid: rests and steps ending on edges
+    edges = np.linspace(theta.min() + 0.05, theta.max() - 0.05, 13)  # some angles beyond the edges
+    loads, speeds = rng.uniform(0.0, 50.0, (count, nodes)), rng.uniform(0.0, 2.0, (count, nodes))
+    result = wear.accumulate_wear(t, theta, loads, speeds, 0.1, groove_bins=edges)
+    rates = 0.1 * loads * speeds
+    expected = np.zeros((edges.size - 1, nodes))
+    for k in range(count - 1):
+        step_wear = 0.5 * (rates[k] + rates[k + 1]) * (t[k + 1] - t[k])
+        low, high = sorted((theta[k], theta[k + 1]))
+        if high == low:
+            expected[min(max(np.searchsorted(edges, low, side="right") - 1, 0), edges.size - 2)] += step_wear
+            continue
+        for b in range(edges.size - 1):
+            overlap = min(high, edges[b + 1]) - max(low, edges[b])
+            if overlap > 0.0:
+                expected[b] += step_wear * overlap / (high - low)
+    np.testing.assert_allclose(result.groove_map, expected, rtol=1e-12, atol=1e-15 * expected.max())
+
+
 def test_speed_per_sample_broadcasts():
     t = np.linspace(0.0, 1.0, 5)
     p = np.ones((5, 3))
