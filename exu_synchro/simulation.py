@@ -29,7 +29,7 @@ import numpy as np
 from threadpoolctl import ThreadpoolController
 
 from .cases import CaseError, load_case
-from .cases.loader import case_source
+from .cases.loader import case_source, is_its_file_unchanged
 from .models import build_model
 from .results import RESULTS, case_sha256, failed_result
 from .results.energy import largest_phase_residual
@@ -223,12 +223,14 @@ def _one_blas_thread():
 def reproducing_command(case, integrator: str) -> str | None:
     """``exu-synchro run FILE --integrator NAME`` when the case is its file unchanged (same digest), else None."""
     source = case_source(case)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # the file's warnings were shown when it was read
-            unchanged = case_sha256(load_case(source)) == case_sha256(case)
-    except (CaseError, OSError, ValueError):  # built in Python, changed, or no longer readable
-        return None
+    unchanged = is_its_file_unchanged(case)
+    if unchanged is None:  # not known without reading the file again
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # the file's warnings were shown when it was read
+                unchanged = case_sha256(load_case(source)) == case_sha256(case)
+        except (CaseError, OSError, ValueError):  # built in Python, changed, or no longer readable
+            return None
     return shlex.join(["exu-synchro", "run", source, "--integrator", integrator]) if unchanged else None
 
 

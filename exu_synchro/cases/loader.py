@@ -39,6 +39,7 @@ __all__ = [
     "load_case",
     "load_duty_cycle",
     "case_source",
+    "is_its_file_unchanged",
 ]
 
 #: longest ``extends`` chain, the file itself included: a base, a variant of it and a few more levels
@@ -111,12 +112,14 @@ def read_case_data(path) -> dict[str, Any]:
     ``unset`` are not case keys: they are gone from the data returned. A chain
     is at most :data:`MAX_EXTENDS_DEPTH` files long and must not loop.
     """
-    return _resolved(Path(path), ())
+    return _resolved(Path(path), (), [])
 
 
-def _resolved(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
-    """The resolved data of ``path``, which ``chain`` (outermost first) extends through."""
+def _resolved(path: Path, chain: tuple[Path, ...], read: list[Path]) -> dict[str, Any]:
+    """The resolved data of ``path``, which ``chain`` (outermost first) extends through; ``read`` gets every
+    file read."""
     data = _toml_data(path)
+    read.append(path)
     if "extends" not in data and "unset" not in data:
         return data
     source = str(path)
@@ -140,7 +143,7 @@ def _resolved(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
     if not base.is_file():
         raise CaseError(source, [("extends", f"file not found: {echo(parent)} (looked for {base})")])
     try:
-        inherited = without(_resolved(base, files), unset)
+        inherited = without(_resolved(base, files, read), unset)
     except OverrideError as error:
         raise CaseError(source, [("unset", f"{error.field}: {error.reason} in {parent}")]) from None
     return merged(inherited, data)
@@ -190,12 +193,49 @@ def load_case(path, overrides: dict[str, Any] | None = None) -> CaseModel:
         table or reaches into a value, or the data fail validation.
     """
     source = str(Path(path))
-    data = read_case_data(path)
+    read: list[Path] = []
+    data = _resolved(Path(path), (), read)
     try:
         data = apply_overrides(data, overrides or {})
     except OverrideError as error:
         raise CaseError(source, [(error.field, error.reason)]) from None
-    return parse_case(data, source)
+    case = parse_case(data, source)
+    if not overrides:
+        _read_cases[source] = (_stamps(read), case)
+    return case
+
+
+#: per case file read without overrides: the stamps of the files of its chain then, and the case they gave
+_read_cases: dict[str, tuple[tuple, CaseModel]] = {}
+
+
+def _stamps(paths) -> tuple:
+    """``(path, modification time [ns], size)`` of each file: what shows that a file changed since."""
+    stamps = []
+    for path in paths:
+        status = Path(path).stat()
+        stamps.append((str(path), status.st_mtime_ns, status.st_size))
+    return tuple(stamps)
+
+
+def is_its_file_unchanged(case) -> bool | None:
+    """Whether ``case`` is what its file gave when :func:`load_case` last read it and no file of the file's
+    ``extends`` chain changed since (their modification times and sizes); None when that is not known (the
+    file was not read here without overrides, or a file of the chain changed or went): read it again to tell.
+
+    Reading and validating the file again takes ~1-2 ms, a percent of a shift on the fast path
+    (:func:`~exu_synchro.simulation.reproducing_command` asks after every run).
+    """
+    remembered = _read_cases.get(case_source(case))
+    if remembered is None:
+        return None
+    stamps, read_case = remembered
+    try:
+        if _stamps(path for path, *_ in stamps) != stamps:
+            return None
+    except OSError:
+        return None
+    return read_case is case or read_case == case
 
 
 def load_duty_cycle(path) -> DutyCycle:

@@ -261,6 +261,10 @@ class Phase:
     contacts the phase's Python force acts through (compliant dog teeth): an
     integrator with a contact step resolves the changes of their states as
     it does the guide contacts' (:mod:`exu_synchro.solvers.contact_steps`).
+    ``newton_jacobian(t, q, v)``, if given with ``jacobian``, is what the
+    Exudyn adapter's Newton refreshes with instead (the stand-alone
+    synchronizer: its analytic derivatives, where RADAU5 keeps the forward
+    differences that keep a mirrored run mirrored).
     """
 
     name: str
@@ -271,6 +275,7 @@ class Phase:
     on_entry: Callable[[StepState], None] | None = None
     jacobian: Callable[[float, np.ndarray, np.ndarray], tuple] | None = None
     contact_gaps: Callable[[float, np.ndarray, np.ndarray], list] | None = None
+    newton_jacobian: Callable[[float, np.ndarray, np.ndarray], tuple] | None = None
 
 
 @dataclass(frozen=True)

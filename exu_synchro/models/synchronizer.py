@@ -146,6 +146,17 @@ def build_synchronizer_model(case) -> PhaseModel:
 
         return jacobian
 
+    def newton_jacobian_function(phase):
+        """The analytic :meth:`SynchronizerLaws.jacobian` for Exudyn's Newton: a refresh takes ~20 us instead of the
+        forward differences' ~150 us (eleven evaluations of the laws), 8 % of the default case's run; the results
+        move within Newton's tolerance, and a mirrored run stays mirrored (tests/.../test_mirror_symmetry.py)."""
+
+        def jacobian(t, q, v):
+            d_q, d_v, _ = laws.jacobian(phase, t, q, v, problem)
+            return d_q, d_v
+
+        return jacobian
+
     descriptions = {row[0]: row[1] for row in PHASE_TABLE}
     phases = {
         name: Phase(
@@ -156,6 +167,7 @@ def build_synchronizer_model(case) -> PhaseModel:
             descriptions[name],
             machine.entry_hooks.get(name),
             jacobian=jacobian_function(name),
+            newton_jacobian=newton_jacobian_function(name),
         )
         for name in SEQUENCE
     }

@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import itertools
 import math
+import operator
 import time
 from dataclasses import dataclass, field, replace
 
@@ -366,19 +368,28 @@ class Recorder:
     def _multiplier_columns(self) -> dict[str, np.ndarray]:
         """Every constraint's multiplier over the samples, 0 where it is not active.
 
-        The samples of a phase have the same active constraints in the same
-        order: each run of them is read into an array at once.
+        The samples of a phase have the same active constraints: each run of
+        samples with the same ones is read into an array at once, the values
+        taken by name (the order in which a sample names them may differ).
+        Keys views, ``itemgetter`` and ``fromiter`` compare and read in C: less
+        than half the time of a tuple of names and a list of values per sample.
         """
         rows = self.multipliers
-        columns = {name: np.zeros(len(rows)) for name in self.model.constraints}
+        count = len(rows)
+        columns = {name: np.zeros(count) for name in self.model.constraints}
         start = 0
-        while start < len(rows):
-            names = tuple(rows[start])
+        while start < count:
+            names = rows[start].keys()
             stop = start + 1
-            while stop < len(rows) and tuple(rows[stop]) == names:
+            while stop < count and rows[stop].keys() == names:
                 stop += 1
-            if names:
-                values = np.array([list(row.values()) for row in rows[start:stop]])
+            if len(names) == 1:
+                (name,) = names
+                columns[name][start:stop] = np.fromiter(map(operator.itemgetter(name), rows[start:stop]), float)
+            elif names:
+                names = tuple(names)
+                values = itertools.chain.from_iterable(map(operator.itemgetter(*names), rows[start:stop]))
+                values = np.fromiter(values, float, (stop - start) * len(names)).reshape(stop - start, len(names))
                 for index, name in enumerate(names):
                     columns[name][start:stop] = values[:, index]
             start = stop

@@ -66,6 +66,11 @@ synchronization times moved by at most 1.1e-10 relative, peak pin forces by 1.2e
 ring contact by 1.5e-9; step and strike counts stayed; energy balance residuals moved by up to 1.5e-2
 of themselves (3->4 constant speed: 1.153e-7 -> 1.136e-7), node peak loads and wear by up to 1.4e-4
 of themselves (the rattling constant-speed shifts' unloaded tail nodes); the other entries agreed to 1e-9.
+The three Exudyn entries of the stand-alone synchronizer were re-taken the same session when Exudyn's
+Newton refreshed with the laws' analytic Jacobian instead of their forward differences (RADAU5 keeps
+these): the times moved by at most 2.5e-10 relative, the peak shift force by 1.4e-8, the 42 ns of
+phase 3b by 1.1e-6 of itself (0.05 ps), the energy balance residuals by up to 6.8e-6 of themselves;
+step counts stayed; the other entries agreed to 1e-9.
 The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two

@@ -6,7 +6,8 @@ or tied to its driver coordinate) with one limit-stop connector per contact (a s
 law when the contacts have a nonlinear one), a connector on a massless copy
 per :class:`~exu_synchro.models.phases.CompiledForce`, and a phase's
 :class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled into the body's force function. The body's
-matrices go to Exudyn dense or as sparse triplets (:func:`is_sparse`).
+matrices go to Exudyn dense or as sparse triplets (:func:`is_sparse`), on one node per block of coordinates
+(:func:`body_blocks`).
 """
 
 from __future__ import annotations
@@ -31,6 +32,9 @@ with contextlib.redirect_stdout(_import_notes):
 __all__ = [
     "COMPILED_BODY_SIZE",
     "ItemBuilder",
+    "block_of",
+    "body_blocks",
+    "law_coordinates",
     "SPARSE_BODY_FILL",
     "SPARSE_BODY_SIZE",
     "is_sparse",
@@ -45,6 +49,38 @@ exu.special.userInterface.SuppressAll(True)
 for _note in _import_notes.getvalue().splitlines():
     if _note.strip() and "EXUDYN_SUPPRESS_UI_WINDOW_OPEN" not in _note:
         warnings.warn(f"Exudyn: {_note.strip().removeprefix('NOTE: ')}", stacklevel=1)
+
+
+def law_coordinates(model, phases) -> list:
+    """The coordinates the pair laws of the ``phases``' PhaseLaws act on, in ascending order."""
+    return sorted(
+        {index for name in phases for law in model.phases[name].force.pair_laws for pair in law.pairs for index in pair}
+        - {None}
+    )
+
+
+def body_blocks(model) -> list[tuple[int, int]]:
+    """Contiguous blocks ``(start, stop)`` of the body's coordinates, one Exudyn node each.
+
+    A connector on a coordinate marker is differentiated by Exudyn over all the coordinates of the marker's
+    node (17 limit stops on one 44-coordinate node: 130 us a Newton refresh), so every guide-contact coordinate
+    begins a block of its own; a constraint row must lie within one block (its marker is one node's
+    coordinates), so no block begins inside a row's span.
+    """
+    starts = {0} | {int(index) for contacts in model.contacts for index in contacts.coordinates}
+    for constraint in model.constraints.values():
+        used = np.flatnonzero(np.asarray(constraint.row, dtype=float))
+        if used.size:
+            starts -= set(range(int(used[0]) + 1, int(used[-1]) + 1))
+    starts = sorted(starts)
+    return list(zip(starts, starts[1:] + [model.size]))
+
+
+def block_of(blocks, row: np.ndarray) -> int:
+    """Index of the block that holds every coordinate ``row`` uses (:func:`body_blocks` keeps one)."""
+    used = np.flatnonzero(row)
+    first = int(used[0]) if used.size else 0
+    return next(i for i, (start, stop) in enumerate(blocks) if start <= first < stop)
 
 
 #: the body's matrices go to Exudyn as sparse triplets when at most this share of their entries is non-zero

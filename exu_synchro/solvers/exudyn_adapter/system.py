@@ -17,41 +17,20 @@ from ...models.phases import StepState, hold
 from ..history import SimulationError
 from ..settings import SolverSettings
 from ..switching import project_velocities
-from .items import COMPILED_BODY_SIZE, ItemBuilder, exu, is_sparse, items, simulation_settings, triplets
+from .items import (
+    COMPILED_BODY_SIZE,
+    ItemBuilder,
+    block_of,
+    body_blocks,
+    exu,
+    is_sparse,
+    items,
+    law_coordinates,
+    simulation_settings,
+    triplets,
+)
 
 __all__ = ["ExudynSystem", "SolverSettings"]
-
-
-def _law_coordinates(model, phases) -> list:
-    """The coordinates the pair laws of the ``phases``' PhaseLaws act on, in ascending order."""
-    return sorted(
-        {index for name in phases for law in model.phases[name].force.pair_laws for pair in law.pairs for index in pair}
-        - {None}
-    )
-
-
-def _body_blocks(model) -> list[tuple[int, int]]:
-    """Contiguous blocks ``(start, stop)`` of the body's coordinates, one Exudyn node each.
-
-    A connector on a coordinate marker is differentiated by Exudyn over all the coordinates of the marker's
-    node (17 limit stops on one 44-coordinate node: 130 us a Newton refresh), so every guide-contact coordinate
-    begins a block of its own; a constraint row must lie within one block (its marker is one node's
-    coordinates), so no block begins inside a row's span.
-    """
-    starts = {0} | {int(index) for contacts in model.contacts for index in contacts.coordinates}
-    for constraint in model.constraints.values():
-        used = np.flatnonzero(np.asarray(constraint.row, dtype=float))
-        if used.size:
-            starts -= set(range(int(used[0]) + 1, int(used[-1]) + 1))
-    starts = sorted(starts)
-    return list(zip(starts, starts[1:] + [model.size]))
-
-
-def _block_of(blocks, row: np.ndarray) -> int:
-    """Index of the block that holds every coordinate ``row`` uses (:func:`_body_blocks` keeps one)."""
-    used = np.flatnonzero(row)
-    first = int(used[0]) if used.size else 0
-    return next(i for i, (start, stop) in enumerate(blocks) if start <= first < stop)
 
 
 class _Snapshot(NamedTuple):
@@ -86,7 +65,7 @@ class ExudynSystem(ItemBuilder):
         self._container = exu.SystemContainer()
         mbs = self._container.AddSystem()
         self.mbs = mbs
-        blocks = _body_blocks(model)
+        blocks = body_blocks(model)
         #: the body's nodes, one per block of coordinates, added first: their coordinates are Exudyn's first n
         self._body_nodes = [
             mbs.AddNode(
@@ -129,7 +108,7 @@ class ExudynSystem(ItemBuilder):
         block_markers = [mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=node)) for node in self._body_nodes]
         for name, constraint in model.constraints.items():
             row = np.asarray(constraint.row, dtype=float)
-            block = _block_of(blocks, row)
+            block = block_of(blocks, row)
             start, stop = blocks[block]
             self._constraint_objects[name] = mbs.AddObject(
                 items.CoordinateVectorConstraint(
@@ -161,7 +140,7 @@ class ExudynSystem(ItemBuilder):
         #: the object whose force function carries the compiled phase laws: the body, or (a longer model) a massless
         #: copy of the coordinates the laws act on, whose body coordinates are then ``_law_coordinates``
         self._force_object, self._law_coordinates = self._body, None
-        laws_on = _law_coordinates(model, with_phase_laws)
+        laws_on = law_coordinates(model, with_phase_laws)
         if n > COMPILED_BODY_SIZE and with_phase_laws and len(laws_on) <= COMPILED_BODY_SIZE:
             self._force_object, self._law_coordinates = self._add_law_copy(laws_on), laws_on
         #: phase -> its PhaseLaws compiled into the force object's force function (laws on up to six coordinates)
@@ -195,6 +174,9 @@ class ExudynSystem(ItemBuilder):
         #: width [s] of every event bracket (the located time's uncertainty)
         self.bracket_widths = []
         self._mode = "restart"
+        #: the snapshot just restored, until the next initialisation; (snapshot, time, phase, consistent
+        #: accelerations) of the last restored snapshot initialised (:meth:`_initialize_at`)
+        self._restored = self._consistent = None
         #: (constraint object, target, activation time, activation value) of the active moving targets
         self._moving = []
         self._observer = None
@@ -214,7 +196,8 @@ class ExudynSystem(ItemBuilder):
 
     def _jacobian_callback(self, mbs, t, item_number, q, q_t, factor_q, factor_v):
         # the derivative of the left-hand side (-Q) scaled by the two factors; Exudyn adds K and D itself
-        n, jacobian = self.model.size, self.model.phases[self.phase].jacobian
+        current = self.model.phases[self.phase]
+        n, jacobian = self.model.size, current.newton_jacobian or current.jacobian
         coordinates = self._law_coordinates
         if coordinates is None or self.phase not in self._compiled_phase_forces:
             # the body's own Jacobian, in the body's format
@@ -374,6 +357,7 @@ class ExudynSystem(ItemBuilder):
         data.SetTime(snapshot.time)
         # the solver's internal step data no longer match: re-initialise at the next step
         self._mode = "restart" if snapshot.restart else "reinit"
+        self._restored = snapshot
 
     def set_velocities(self, velocities: np.ndarray):
         """Overwrite the velocities (impulsive jump at a switch); accelerations restart from 0."""
@@ -407,10 +391,22 @@ class ExudynSystem(ItemBuilder):
         integration.numberOfSteps = steps
         accelerations = data.GetODE2Coordinates_tt()
         self.set_offsets(t)
+        restored, self._restored = self._restored, None
+        known = self._consistent
+        if self._mode == "reinit" and known is not None and known[0] is restored and known[1:3] == (t, self.phase):
+            # the same snapshot again (the trials of an event location): its consistent accelerations are known,
+            # and computing them is most of an initialisation (90 of 130 us on a shift)
+            integration.generalizedAlpha.computeInitialAccelerations = False
+            data.SetODE2Coordinates_tt(known[3], exu.ConfigurationType.Initial)
+            self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
+            data.SetODE2Coordinates_tt(accelerations)
+            return
         integration.generalizedAlpha.computeInitialAccelerations = True
         self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
         consistent = data.GetODE2Coordinates_tt()
         prescribed = self._write_prescribed_accelerations(t, consistent)
+        if self._mode == "reinit" and restored is not None:
+            self._consistent = (restored, t, self.phase, consistent.copy())
         if prescribed:
             if self._mode == "restart":
                 accelerations = consistent

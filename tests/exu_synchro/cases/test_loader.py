@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from exu_synchro.cases import CaseError, ConeWedgingWarning, load_case, parse_case
+from exu_synchro.cases.loader import is_its_file_unchanged
 from exu_synchro.cli import main
 
 CASES = Path(__file__).resolve().parents[3] / "cases"
@@ -173,3 +174,21 @@ def test_the_wedging_warning_names_the_field_as_written(case_data, name, path):
     with pytest.warns(ConeWedgingWarning) as caught:
         parse_case(data)
     assert [str(warning.message).split(":")[0] for warning in caught] == [f"{path}.friction_coefficient"]
+
+
+def test_a_file_read_again_only_when_its_chain_may_have_changed(tmp_path):
+    """``is_its_file_unchanged``: a case is its file's as read when neither the file nor the file it extends has
+    changed (modification time and size); after a change, or for a case the loader did not read plainly, it
+    does not know (None), and the caller reads the file again."""
+    base = tmp_path / "base.toml"
+    base.write_text(_gearshift_text(), encoding="utf-8")
+    variant = tmp_path / "variant.toml"
+    variant.write_text('extends = "base.toml"\n[cam]\nspeed_rpm = 150.0\n', encoding="utf-8")
+    case = load_case(variant)
+    assert is_its_file_unchanged(case) is True
+    assert is_its_file_unchanged(case.updated({"cam.speed_rpm": 150.0})) is None  # another source
+    assert is_its_file_unchanged(load_case(variant, {"cam.speed_rpm": 160.0})) is False  # not the file's case
+    text = base.read_text(encoding="utf-8")
+    base.write_text(text + "\n", encoding="utf-8")  # the base changed (its size)
+    assert is_its_file_unchanged(case) is None
+    assert is_its_file_unchanged(parse_case(case.model_dump())) is None  # built in Python

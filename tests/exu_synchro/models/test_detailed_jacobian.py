@@ -23,6 +23,7 @@ from exu_synchro.cases import parse_case
 from exu_synchro.models.detailed import DETAILED_SEQUENCE
 from exu_synchro.models.gearshift import gearshift_parts
 from exu_synchro.models.phase_machine import SEQUENCE
+from exu_synchro.models.synchronizer import build_synchronizer_model
 from exu_synchro.models.synchronizer_laws import SynchronizerLaws
 
 TOLERANCE = 1e-5  # of the largest entry, see the module docstring
@@ -105,3 +106,21 @@ def test_detailed_jacobian_matches_forward_differences(case_data, fork_pushes):
             force = synchronizer.force(phase, t, q, v)
             assert_close(analytic_q, d_q, force, f"dQ/dq in {phase}")
             assert_close(analytic_v, d_v, force, f"dQ/dv in {phase}")
+
+
+def test_the_stand_alone_model_refreshes_exudyns_newton_with_the_analytic_jacobian(case_data):
+    """Each phase hands the analytic derivatives to Exudyn's Newton (``newton_jacobian``) and keeps the forward
+    differences as ``jacobian`` (RADAU5: they keep a mirrored run mirrored)."""
+    case = make_case(case_data())
+    model, laws = build_synchronizer_model(case), SynchronizerLaws(case)
+    generator = np.random.default_rng(5)
+    for name, phase in model.phases.items():
+        for t, q, v in sync_states(generator, 2):
+            analytic_q, analytic_v, _ = laws.jacobian(name, t, q, v, case.control.problem)
+            newton_q, newton_v = phase.newton_jacobian(t, q, v)
+            np.testing.assert_array_equal(newton_q, analytic_q)
+            np.testing.assert_array_equal(newton_v, analytic_v)
+            # RADAU5's forward differences: within their 1.3e-3 of the largest entry (module docstring)
+            differences_q, differences_v = phase.jacobian(t, q, v)
+            for analytic, differences in ((analytic_q, differences_q), (analytic_v, differences_v)):
+                assert np.max(np.abs(differences - analytic)) <= 2e-3 * max(np.max(np.abs(analytic)), 1.0), name

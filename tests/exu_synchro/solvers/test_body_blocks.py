@@ -9,7 +9,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from exu_synchro.solvers.exudyn_adapter.system import _block_of, _body_blocks
+from exu_synchro.solvers.exudyn_adapter.items import block_of, body_blocks
 
 
 def test_the_body_blocks_start_at_every_contact_and_keep_each_constraint_row_whole():
@@ -20,9 +20,9 @@ def test_the_body_blocks_start_at_every_contact_and_keep_each_constraint_row_who
         contacts=[SimpleNamespace(coordinates=(2, 4, 6))],
         constraints={name: SimpleNamespace(row=row) for name, row in rows.items()},
     )
-    blocks = _body_blocks(model)
+    blocks = body_blocks(model)
     # contacts 2 and 4 begin blocks; 6 lies inside the span of "spans" (4..6), so its block begins at 4
     assert blocks == [(0, 2), (2, 4), (4, 10)]
     for row in rows.values():
-        start, stop = blocks[_block_of(blocks, np.asarray(row, dtype=float))]
+        start, stop = blocks[block_of(blocks, np.asarray(row, dtype=float))]
         assert all(start <= i < stop for i in np.flatnonzero(row))

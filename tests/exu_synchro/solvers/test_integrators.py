@@ -232,3 +232,27 @@ def test_kelvin_voigt_teeth_agree_on_both_integrators():
 )
 def test_kelvin_voigt_teeth_agree_on_every_shipped_shift(case_name):
     _assert_kelvin_voigt_agreement(*_kelvin_voigt_runs(case_name))
+
+
+def test_exudyns_newton_refreshes_with_the_newton_jacobian_when_a_phase_gives_one():
+    """A cubic spring ``Q = -k x^3``: Exudyn's Newton takes ``newton_jacobian`` (here the exact one) instead of
+    ``jacobian`` (here one that must not be called); RADAU5 takes ``jacobian``. The released mass reaches
+    the spring's centre in the closed-form time ``T/4 = 1.8541 / (a sqrt(k/m))`` for amplitude ``a``."""
+    stiffness, amplitude = 1.0e6, 0.01
+
+    def force(t, q, v):
+        return np.array([-stiffness * q[0] ** 3])
+
+    def newton_jacobian(t, q, v):
+        return np.array([[-3.0 * stiffness * q[0] ** 2]]), np.zeros((1, 1))
+
+    def not_for_exudyn(t, q, v):
+        raise AssertionError("Exudyn's Newton must refresh with newton_jacobian")
+
+    centre = Event("centre", lambda s: -s.q[0], None)
+    phases = {"swing": Phase("swing", (), force, (centre,), jacobian=not_for_exudyn, newton_jacobian=newton_jacobian)}
+    model = PhaseModel(["x"], np.eye(1), [amplitude], [0.0], {}, phases, "swing", 1.0)
+    # energy k a^4 / 4: T/4 = sqrt(2/k) / a * integral_0^1 du / sqrt(1 - u^4) = K(1/sqrt 2) / (a sqrt k)
+    quarter_period = 1.8540746773013719 / (amplitude * np.sqrt(stiffness))
+    history = integrate(model, "exudyn")
+    assert history.time[-1] == pytest.approx(quarter_period, rel=1e-4)  # 185 steps of the default 0.1 ms

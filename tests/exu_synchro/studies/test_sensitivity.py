@@ -12,6 +12,7 @@ from exu_synchro.studies import load_study
 from exu_synchro.studies.engine import SERIAL
 
 STUDIES = Path(__file__).resolve().parents[3] / "studies"
+EPS = np.finfo(float).eps
 
 
 @pytest.fixture(scope="module")
@@ -72,8 +73,12 @@ def test_zero_vibration_is_the_undisturbed_run_and_the_phase_mean_has_its_standa
     undisturbed = result.base_outputs["synchronization_time"]  # the base case has no vibration section
     still, shaken = result.analysis["grid"]["points"]
     assert still["factors"]["driveline_vibration.amplitude_rpm"] == 0.0
-    assert still["synchronization_time"]["mean"] == undisturbed  # exactly, every phase
-    assert still["synchronization_time"]["standard_error"] == 0.0
+    # every replicate is the undisturbed run to the last digit; their mean and its standard error are so to the
+    # round-off of averaging twelve equal numbers (a mean of copies of x can be x plus or minus an ulp)
+    replicates = result.table[result.table["driveline_vibration.amplitude_rpm"] == 0.0]["synchronization_time"]
+    assert len(replicates) == 12 and (replicates == undisturbed).all()
+    assert still["synchronization_time"]["mean"] == pytest.approx(undisturbed, rel=4 * EPS, abs=0.0)
+    assert still["synchronization_time"]["standard_error"] <= 4 * EPS * undisturbed
     times = result.table[result.table["driveline_vibration.amplitude_rpm"] == 40.0]["synchronization_time"]
     assert len(times) == 12 and times.std() > 0.0
     error = shaken["synchronization_time"]["standard_error"]
