@@ -152,6 +152,11 @@ class RawHistory:
         return names[self.phase_index]
 
 
+def _finite_values(mapping) -> bool:
+    """Whether every value of ``mapping`` (a sample's multipliers) is finite."""
+    return all(map(math.isfinite, mapping.values()))
+
+
 class Recorder:
     """Collects samples, phase log and energy bookkeeping for both integrators.
 
@@ -302,8 +307,7 @@ class Recorder:
         if start == count:
             return
         rows = np.concatenate(self.positions[start:] + self.velocities[start:])
-        multipliers = self.multipliers[start:]
-        if np.isfinite(rows).all() and all(math.isfinite(value) for m in multipliers for value in m.values()):
+        if np.isfinite(rows).all() and all(map(_finite_values, self.multipliers[start:])):
             self._verified = count
             return
         first = next(
@@ -312,7 +316,7 @@ class Recorder:
             if not (
                 np.isfinite(self.positions[index]).all()
                 and np.isfinite(self.velocities[index]).all()
-                and all(math.isfinite(value) for value in self.multipliers[index].values())
+                and _finite_values(self.multipliers[index])
             )
         )
         phase, time_s = self.phases[int(self.phase_index[first])].name, self.time[first]

@@ -396,9 +396,7 @@ class ExudynSystem(ItemBuilder):
         if self._mode == "reinit" and known is not None and known[0] is restored and known[1:3] == (t, self.phase):
             # the same snapshot again (the trials of an event location): its consistent accelerations are known,
             # and computing them is most of an initialisation (90 of 130 us on a shift)
-            integration.generalizedAlpha.computeInitialAccelerations = False
-            data.SetODE2Coordinates_tt(known[3], exu.ConfigurationType.Initial)
-            self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
+            self._initialize_from(known[3])
             data.SetODE2Coordinates_tt(accelerations)
             return
         integration.generalizedAlpha.computeInitialAccelerations = True
@@ -410,13 +408,19 @@ class ExudynSystem(ItemBuilder):
         if prescribed:
             if self._mode == "restart":
                 accelerations = consistent
-            # without computing accelerations Exudyn starts the recursion from the state's ones
-            integration.generalizedAlpha.computeInitialAccelerations = False
-            data.SetODE2Coordinates_tt(consistent, exu.ConfigurationType.Initial)
-            self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
+            self._initialize_from(consistent)
         if self._mode != "restart" or prescribed:
             data.SetODE2Coordinates_tt(accelerations)
         self._mode = "reinit"
+
+    def _initialize_from(self, accelerations: np.ndarray):
+        """Initialise the solver with the generalized-alpha recursion starting from ``accelerations``.
+
+        Without computing accelerations Exudyn starts the recursion from those of the initial configuration.
+        """
+        self._simulation.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
+        self.mbs.systemData.SetODE2Coordinates_tt(accelerations, exu.ConfigurationType.Initial)
+        self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
 
     def _write_prescribed_accelerations(self, t: float, accelerations: np.ndarray) -> bool:
         """Write into ``accelerations`` what Exudyn's consistent ones leave out; whether there was any.
