@@ -43,7 +43,14 @@ from ..simulation import MAX_STEP_HALVINGS, integrator_options, refined_options
 from ..solvers import SimulationError, integrate
 from .result import ChangeRun, GearChangeResult, Stroke
 
-__all__ = ["run_gear_change", "disengagement_stage", "handed_over_state", "stroke_options", "disengagement_steps"]
+__all__ = [
+    "run_gear_change",
+    "disengagement_stage",
+    "handed_over_state",
+    "handed_over_steps",
+    "stroke_options",
+    "disengagement_steps",
+]
 
 
 def disengagement_stage(case, old_gear: int, out_stroke, in_stroke) -> DisengagementStage:
@@ -82,24 +89,47 @@ def handed_over_state(model, history, translation: float, sign: float):
     return sign * q, sign * v
 
 
-def disengagement_steps(case) -> tuple:
-    """``(step, contact step or None)`` [s] of the disengaging strokes of a gear-change case."""
-    return case.disengagement.step_size, case.disengagement.contact_step_size
+def disengagement_steps(case) -> dict:
+    """The steps of the disengaging strokes of a gear-change case (:func:`stroke_options`' ``steps``)."""
+    return {"step_size": case.disengagement.step_size, "contact_step_size": case.disengagement.contact_step_size}
 
 
-def stroke_options(stroke_case, integrator: str, options: dict, steps: tuple | None) -> dict:
-    """The integrator options of one stroke: its case's, with ``steps`` (``(step, contact step or None)`` [s])
-    for Exudyn; ``None``: the case's own steps."""
+def handed_over_steps(case, in_case, in_model) -> dict | None:
+    """The steps of an engaging stroke that continues the sleeve of the disengaging one (``None``: its case's).
+
+    The pin still rattles in its backlash when it is handed over: its strikes are stepped at the
+    disengaging strokes' contact step while the sleeve flies free to the ring (the stroke's first reported
+    phase, seed 003's phase I). From the ring contact on the pin carries the fork's force and the stroke is
+    stepped as a fresh engagement is (measured on the 1->6 run against the contact step in every phase:
+    times and peak forces within 2.1e-4, 13-15 % fewer steps, the run 4 % faster; docs/barrel_cam.md,
+    section 4). A case with a contact step of its own (a constant-speed groove strikes the pin at its rise
+    ends) keeps it in every phase.
+    """
+    contact_step_size = case.disengagement.contact_step_size
+    if contact_step_size is None:
+        return None
+    own = in_case.simulation.contact_step_size
+    if own is not None:
+        return {"step_size": in_case.simulation.step_size, "contact_step_size": min(own, contact_step_size)}
+    free_push = in_model.report_phase(in_model.initial_phase)
+    phases = tuple(name for name in in_model.phases if in_model.report_phase(name) == free_push)
+    return {
+        "step_size": in_case.simulation.step_size,
+        "contact_step_size": contact_step_size,
+        "contact_step_phases": phases,
+    }
+
+
+def stroke_options(stroke_case, integrator: str, options: dict, steps: dict | None) -> dict:
+    """The integrator options of one stroke: its case's, with the settings ``steps`` (``step_size``,
+    ``contact_step_size`` [s], optionally ``contact_step_phases``) for Exudyn; ``None``: the case's own steps."""
     options = integrator_options(stroke_case, integrator, **options)
     if integrator == "exudyn" and steps is not None:
-        step_size, contact_step_size = steps
-        options["settings"] = dataclasses.replace(
-            options["settings"], step_size=step_size, contact_step_size=contact_step_size
-        )
+        options["settings"] = dataclasses.replace(options["settings"], **steps)
     return options
 
 
-def _integrate(model, stroke_case, integrator: str, options: dict, steps: tuple | None, halvings: int, label: str):
+def _integrate(model, stroke_case, integrator: str, options: dict, steps: dict | None, halvings: int, label: str):
     """Integrate one stroke (:func:`stroke_options`); a failure names the stroke (``label``)."""
     options = stroke_options(stroke_case, integrator, options, steps)
     try:
@@ -140,9 +170,7 @@ def _engage(case, index: int, integrator: str, options: dict, halvings: int, dis
         handed = handed_over_state(out.model, out.history, stage.neutral, sign)
         in_model.initial_positions[: out.model.size] = handed[0]
         in_model.initial_velocities[: out.model.size] = handed[1]
-        if case.disengagement.contact_step_size is not None:
-            # the pin still rattles: its strikes at the disengaging stroke's contact step
-            steps = (in_case.simulation.step_size, case.disengagement.contact_step_size)
+        steps = handed_over_steps(case, in_case, in_model)
     label = f"{old}->{new} into gear {new}:"
     in_history = _integrate(in_model, in_case, integrator, options, steps, halvings, label)
     engagement = RESULTS["gearshift"](in_case, in_model, in_history)

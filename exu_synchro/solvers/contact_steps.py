@@ -20,7 +20,9 @@ takes it as the fine step and ``step_size`` as the steady one:
   :data:`HOLD_STEPS` steady steps, looking at the contacts once per steady
   step meanwhile (a strike's bounces follow within a fraction of a millisecond).
 
-Every change of contact state is therefore stepped as at a fixed fine step.
+Every change of contact state is therefore stepped as at a fixed fine step,
+in the phases the settings name (``contact_step_phases``; every phase by
+default); the others are stepped at the steady step throughout.
 A phase whose Python force acts through contacts of its own (compliant dog
 teeth: :attr:`~exu_synchro.models.phases.Phase.contact_gaps`) has their
 penetrations and rates looked at in the same way.
@@ -56,6 +58,13 @@ class ContactDrivenSteps:
         self.enabled = fine is not None and fine < self.steady and bool(model.contacts)
         self.fine = fine if self.enabled else self.steady
         self.current = self.fine
+        phases = settings.contact_step_phases
+        if phases is not None and not set(phases) <= set(model.phases):
+            unknown = sorted(set(phases) - set(model.phases))
+            raise ValueError(f"contact_step_phases: {unknown} are not phases of the model ({sorted(model.phases)})")
+        self._phases = None if phases is None else frozenset(phases)
+        #: whether the present phase takes the contact step
+        self._active = self.enabled
         #: (contact coordinates then the guide coordinate, half backlash) per guide contacts
         self._groups = [
             (np.asarray((*contacts.coordinates, guide), dtype=int), 0.5 * contacts.backlash)
@@ -71,10 +80,12 @@ class ContactDrivenSteps:
         self.steady_steps = 0
         self.redone_steps = 0
 
-    def begin(self, t: float, phase_gaps=None):
-        """A phase begins at ``t``: start fine (a switch may come with a strike); ``phase_gaps`` are its own
-        contacts' (:attr:`~exu_synchro.models.phases.Phase.contact_gaps`)."""
-        self.current = self.fine
+    def begin(self, t: float, phase: str, phase_gaps=None):
+        """Phase ``phase`` begins at ``t``: start fine if it takes the contact step (a switch may come with a
+        strike), else steady throughout; ``phase_gaps`` are its own contacts'
+        (:attr:`~exu_synchro.models.phases.Phase.contact_gaps`)."""
+        self._active = self.enabled and (self._phases is None or phase in self._phases)
+        self.current = self.fine if self._active else self.steady
         self._last_near = self._last_look = t
         self._touching = None
         self._phase_gaps = phase_gaps
@@ -129,7 +140,7 @@ class ContactDrivenSteps:
         closed (to redo at the fine step); ``switch`` says the next stretch
         takes the other step.
         """
-        if not self.enabled:
+        if not self._active:
             return True, False
         if self.current == self.fine:
             # at the fine step the contacts are looked at once per steady step (looking at every step

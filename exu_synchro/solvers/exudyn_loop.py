@@ -112,7 +112,7 @@ def integrate_exudyn(
                 tick(t_state)
             return accepted
 
-        stepper.begin(t, model.phases[phase].contact_gaps)
+        stepper.begin(t, phase, model.phases[phase].contact_gaps)
         if settings.ramp_up_halvings and any(ev.action is not None for ev in events):
             _ramp_up(system, watch, stepper.current, settings.ramp_up_halvings, phase, events, recorder)
         while watch.crossing is None:

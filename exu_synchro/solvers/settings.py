@@ -40,6 +40,11 @@ class SolverSettings:
         steps the stretches in which none changes
         (:mod:`exu_synchro.solvers.contact_steps`); ``None``: ``step_size``
         throughout.
+    contact_step_phases : tuple of str or None
+        The phases in which the contact step is taken; the others are stepped
+        at ``step_size`` throughout. ``None``: every phase. (A pin handed over
+        still rattling resolves its rattle in the first phase only:
+        :mod:`exu_synchro.gear_change.runner`.)
     """
 
     step_size: float = 1e-4
@@ -50,6 +55,7 @@ class SolverSettings:
     contact_switch_tolerance: float = 1.0
     ramp_up_halvings: int = 6
     contact_step_size: float | None = None
+    contact_step_phases: tuple[str, ...] | None = None
 
     def halved(self, times: int) -> SolverSettings:
         """These settings with every step size halved ``times`` times."""

@@ -11,13 +11,15 @@ from exu_synchro.cases import load_case
 from exu_synchro.cli import main
 from exu_synchro.gear_change import run_gear_change
 from exu_synchro.gear_change.result import TORQUE_GAP_PARTS
-from exu_synchro.gear_change.runner import disengagement_stage
+from exu_synchro.gear_change.runner import disengagement_stage, handed_over_steps
+from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts
 from exu_synchro.physics import back_taper
 from exu_synchro.simulation import simulate
 from exu_synchro.solvers import SimulationError
 
 CASES = Path(__file__).resolve().parents[3] / "cases"
 SIX_SPEED = CASES / "drum_six_speed_cycloidal.toml"
+SIX_SPEED_CONSTANT_SPEED = CASES / "drum_six_speed_constant_speed.toml"
 UPSHIFT = CASES / "drum_2to3_cycloidal.toml"
 DOWNSHIFT = CASES / "drum_3to2_cycloidal.toml"
 CONSTANT_SPEED = CASES / "drum_2to3_constant_speed.toml"
@@ -66,7 +68,8 @@ def test_the_engagement_of_a_whole_change_reproduces_todays_engagement_stroke(ol
     """
     speed = 50.0 if old == 2 else 15.0  # the vehicle speeds of the shipped gearshift cases
     case = engagement_only(UPSHIFT, sequence=[old, new], **{"gearbox.vehicle_speeds_kmh": [speed]})
-    engagement = run_gear_change(case).changes[0].engagement.metrics
+    change = run_gear_change(case).changes[0]
+    engagement = change.engagement.metrics
     reference_case = load_case(CASES / f"{today}.toml").updated(
         {"cam.rise_angle_deg": 27.0, "cam.speed_rpm": case.drum.speed_rpm}
     )
@@ -74,6 +77,32 @@ def test_the_engagement_of_a_whole_change_reproduces_todays_engagement_stroke(ol
     for key in ("synchronization_time", "shift_time"):
         assert engagement[key] == pytest.approx(reference[key], rel=5e-3), key
     assert engagement["peak_pin_force"] == pytest.approx(reference["peak_pin_force"], rel=2e-2)
+    history = change.into.history
+    steps, ends = np.diff(history.time), history.time[1:]
+    fine = np.isclose(steps, case.disengagement.contact_step_size, rtol=1e-6)
+    ring_contact = next(record.start for record in history.phases if record.name == "II")
+    if old == 1:
+        # the handed-over pin's rattle at the contact step up to the ring contact, the rest as a fresh stroke
+        assert np.sum(fine[ends <= ring_contact]) >= 100 and not np.any(fine[ends > ring_contact])
+    else:
+        assert history.stats.contact_step_size is None
+
+
+@pytest.mark.parametrize(("path", "phases"), [(SIX_SPEED, ("I",)), (SIX_SPEED_CONSTANT_SPEED, None)])
+def test_a_handed_over_stroke_takes_the_contact_step_in_its_free_push_unless_its_case_has_its_own(path, phases):
+    """1->2 continues the sleeve. The cycloidal stroke has no contact step of its own: the disengaging strokes'
+    steps its free push (seed 003's phase I). A constant-speed groove strikes the pin at its rise ends: the
+    stroke keeps its case's contact step in every phase."""
+    case = load_case(path)
+    out_stroke, in_stroke = case.drum.drum.strokes(1, 2)
+    assert in_stroke.groove == out_stroke.groove
+    in_case = case.stroke_case(0, in_stroke)
+    in_model = build_gearshift_model(in_case, gearshift_parts(in_case))
+    steps = handed_over_steps(case, in_case, in_model)
+    assert steps["step_size"] == in_case.simulation.step_size
+    assert steps["contact_step_size"] == case.disengagement.contact_step_size
+    assert steps.get("contact_step_phases") == phases
+    assert handed_over_steps(case.updated({"disengagement.contact_step_size_ms": None}), in_case, in_model) is None
 
 
 def test_an_upshift_with_a_groove_hand_over_runs_through_its_timeline(tmp_path, capsys):
@@ -148,11 +177,9 @@ def test_radau5_and_the_fast_path_agree_on_a_whole_change(path, strike_step_ms):
 def test_the_six_speed_run_costs_less_than_ten_times_five_engagement_strokes():
     """CPU time (the machine is shared: wall time measures the other jobs too); BLAS runs on one thread.
 
-    Issue 16 asks for 5x, which is not met: measured 6-9x with the disengaging strokes on the contact-driven
-    step (once 4.9x in a slow batch), 10-13x at a fixed 0.01 ms. The unloaded pin strikes its flanks in every
-    half period of the fork mode, and the bursts of strikes (about 16 a stroke, 2 ms each at the 0.01 ms contact
-    step, 5-7 Newton iterations a step) take two thirds of a stroke (docs/barrel_cam.md, section 4). This bound
-    keeps what was reached (the fixed step measured 10-13x).
+    Issue 16 asks for 5x, measured by bench/gear_change.py (a benchmark, not a test: 4.1-4.7x in the
+    thirteenth session, 8-9x at a fixed 0.01 ms). This bound keeps the contact-driven step from falling back
+    to the fixed step's cost on a machine whose load varies between the two timings.
     """
     case = load_case(SIX_SPEED)
     started = time.process_time()

@@ -7,6 +7,7 @@ So the contact changes of state at known times, and between them the mass flies 
 is exact at any step: the steady step may be long there, and every change must be stepped at the contact step.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -133,6 +134,31 @@ def test_without_guide_contacts_or_a_contact_step_the_step_is_fixed():
     history = run(bouncing_model(3e-3), STEADY_STEP * 2.0)  # not below the step: never taken
     assert history.stats.contact_step_size is None and history.stats.steady_steps == 0
     assert np.allclose(np.diff(history.time), STEADY_STEP, rtol=1e-9)
+
+
+def test_the_contact_step_is_taken_only_in_the_phases_named():
+    """``contact_step_phases``: the bouncing mass switches phase half way; only the first takes the contact step.
+
+    The second phase is the same motion (no constraint, no force): its strikes are stepped at the steady step,
+    every step of it the steady one, while the first phase has its strikes at the contact step.
+    """
+    end_time, switch_time = 12e-3, 6e-3
+    model = bouncing_model(end_time)
+    first = Phase("first", (), None, (Event("half way", lambda s: s.t - switch_time, "second"),))
+    second = Phase("second", (), None, (Event("end", lambda s: s.t - end_time, None),))
+    model = dataclasses.replace(model, phases={"first": first, "second": second}, initial_phase="first")
+    settings = SolverSettings(
+        step_size=STEADY_STEP, contact_step_size=CONTACT_STEP, ramp_up_halvings=0, contact_step_phases=("first",)
+    )
+    history = integrate(model, "exudyn", settings=settings)
+    steps, ends = np.diff(history.time), history.time[1:]
+    in_first = ends <= switch_time + 1e-12
+    assert np.sum(np.isclose(steps[in_first], CONTACT_STEP, rtol=1e-6)) >= 100
+    # the second phase: steady steps but for the located end event's last one
+    assert np.allclose(steps[~in_first][:-1], STEADY_STEP, rtol=1e-6)
+    assert len(contact_changes(history)[0]) >= 16  # the mass still strikes in the second phase
+    with pytest.raises(ValueError, match=r"contact_step_phases: \['third'\] are not phases of the model"):
+        integrate(model, "exudyn", settings=dataclasses.replace(settings, contact_step_phases=("first", "third")))
 
 
 def test_halving_the_settings_halves_both_steps():
