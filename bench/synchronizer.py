@@ -8,9 +8,10 @@ turn with the fast path:
 - ``bare``: Exudyn's ``SolveDynamic`` over the shift time with no phase
   entered: the constraints are off and no force law acts;
 - ``bare phases``: the phases of the fast path's run in turn, each over its
-  span with its own items on (constraints, compiled laws), and no Python: no
-  event, no velocity jump, no offset update, Exudyn's own Jacobian
-  (:meth:`ExudynSystem.solve_phases_bare`). It takes the same number of steps.
+  span with its own items on (constraints, compiled laws, the sleeve speed's
+  compiled offset: the sleeve turns), and no Python: no event, no velocity
+  jump, Exudyn's own Jacobian (:meth:`ExudynSystem.solve_phases_bare`). It
+  takes the same number of steps.
 
 The issue-11 target (within 3x) is read against ``bare phases``: it has the
 same items, as the issue's definition of a bare model asks. The ratio then says

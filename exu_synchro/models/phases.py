@@ -47,6 +47,7 @@ __all__ = [
     "TimeLoad",
     "ConstraintTarget",
     "hold",
+    "ConstantRate",
     "constant_rate",
     "Constraint",
     "StepState",
@@ -159,13 +160,23 @@ def hold(t: float, t_activation: float, value_at_activation: float) -> tuple:
     return value_at_activation, 0.0, 0.0
 
 
-def constant_rate(rate: float) -> ConstraintTarget:
+@dataclass(frozen=True)
+class ConstantRate:
+    """Target moving at a constant ``rate`` from its activation value: ``y0 + rate (t - t_a)`` (prescribed speed).
+
+    A :data:`ConstraintTarget`. Being a plain description, the Exudyn adapter evaluates it in C++ (a
+    compiled offset on the constraint) instead of writing the offset from Python before every step.
+    """
+
+    rate: float
+
+    def __call__(self, t: float, t_activation: float, value_at_activation: float) -> tuple:
+        return value_at_activation + self.rate * (t - t_activation), self.rate, 0.0
+
+
+def constant_rate(rate: float) -> ConstantRate:
     """Target moving at a constant ``rate`` from its activation value (prescribed speed)."""
-
-    def target(t, t_activation, value_at_activation):
-        return value_at_activation + rate * (t - t_activation), rate, 0.0
-
-    return target
+    return ConstantRate(float(rate))
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,9 @@
   model whose PhaseLaws act on six coordinates or fewer gets them compiled on a massless copy of those coordinates
   (a ``NodeGenericODE2`` tied to them by ``CoordinateConstraint`` objects),
 - one ``CoordinateVectorConstraint`` per constraint of the catalogue, switched with ``activeConnector`` and driven
-  through its ``offset``,
+  through its ``offset``; a constraint on one coordinate whose target is a
+  :class:`~exu_synchro.models.phases.ConstantRate` (the synchronizer's sleeve speed) is a ``CoordinateConstraint``
+  whose offset is compiled, its activation time and value symbolic variables set at each activation,
 - per :class:`~exu_synchro.models.guide_contacts.GuideContacts`: a guide coordinate (its own node) held on the guide
   motion by a ``CoordinateConstraint`` whose offset is the motion compiled to a symbolic expression (a guide moved by a
   driver coordinate: on a massless link node, tied to the driver by ``s = h(x)``, a nonlinear
@@ -34,14 +36,14 @@ generalized-alpha solver
 :mod:`exu_synchro.solvers.exudyn_loop`.
 
 Measured pitfalls of Exudyn 1.13 (docs/gearshift.md, docs/synchronizer.md): the time handed to the solver for a step
-is its end time, so rheonomic offsets are set for ``t + h`` before the step; the Jacobian is refreshed at every
-constraint switch (``solverSignalJacobianUpdate``), else modified Newton converges to a wrong solution. Exudyn's
-consistent initial accelerations leave out the prescribed accelerations of rheonomic constraints and guides: they
-are written in (tests/exu_synchro/solvers/test_switch_restarts.py). Without a ``jacobianUserFunction`` Exudyn
-differentiates an ``ObjectGenericODE2`` numerically, one column per coordinate, even when it has only constant
-matrices: the body always gets one (a constant zero block where no law acts on it, Exudyn adding K and D). A
-connector on a coordinate marker is differentiated over all the coordinates of the marker's node (17 limit stops on
-the 44-coordinate node: about 130 us a Newton refresh), hence the blocks.
+is its end time, so rheonomic offsets that are not compiled are set for ``t + h`` before the step; the Jacobian is
+refreshed at every constraint switch (``solverSignalJacobianUpdate``), else modified Newton converges to a wrong
+solution. Exudyn's consistent initial accelerations leave out the prescribed accelerations of rheonomic constraints
+and guides: they are written in (tests/exu_synchro/solvers/test_switch_restarts.py). Without a
+``jacobianUserFunction`` Exudyn differentiates an ``ObjectGenericODE2`` numerically, one column per coordinate, even
+when it has only constant matrices: the body always gets one (a constant zero block where no law acts on it, Exudyn
+adding K and D). A connector on a coordinate marker is differentiated over all the coordinates of the marker's node
+(17 limit stops on the 44-coordinate node: about 130 us a Newton refresh), hence the blocks.
 
 The package has two modules: :mod:`.items` imports Exudyn and assembles a model's items
 (:class:`~.items.ItemBuilder`: guides, compiled forces, compiled phase laws; the solver settings), and

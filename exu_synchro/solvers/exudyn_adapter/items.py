@@ -19,6 +19,7 @@ import warnings
 import numpy as np
 
 from ...models.compiled_laws import PairLaw, PhaseLaws
+from ...models.phases import ConstantRate
 from ..settings import SolverSettings
 from ..symbolic_laws import record_phase_laws, symbolic_operations
 
@@ -170,6 +171,52 @@ class ItemBuilder:
     methods read (``mbs``, ``model``, the body's ``_coordinate_nodes``, the force object ``_force_object``) and
     the lists they fill (``guides``, ``_copies``, ``_driven_links``, ``_symbolic_functions``, ``_guide_functions``).
     """
+
+    def _add_constraint(self, name, constraint, blocks, block_markers, ground_coordinate, ground_coordinates):
+        """The constraint ``row . q = target(t)`` of the body's coordinates, inactive; returns its object.
+
+        On one coordinate with a :class:`~exu_synchro.models.phases.ConstantRate` target it is a coordinate
+        constraint whose offset ``-(y0 + rate (t - t_a))`` is compiled, its activation time and value symbolic
+        variables (``_compiled_offsets``, set at each activation): no offset is written before a step. Any other
+        is a vector constraint on its block, whose offset is written from Python.
+        """
+        mbs = self.mbs
+        row = np.asarray(constraint.row, dtype=float)
+        (nonzero,) = np.nonzero(row)
+        if isinstance(constraint.target, ConstantRate) and nonzero.size == 1:
+            index = int(nonzero[0])
+            # Exudyn's equation is f1 q - q_ground = offset: f1 = -g makes its multiplier the vector constraint's
+            # (``g q + offset = 0``, the force +lambda g on q)
+            item = mbs.AddObject(
+                items.CoordinateConstraint(
+                    markerNumbers=[ground_coordinate, self._body_coordinate_marker(index)],
+                    factor1=float(-row[index]),
+                    activeConnector=False,
+                )
+            )
+            start_time, start_value = exu.symbolic.Real(f"{name}_t_a", 0.0), exu.symbolic.Real(f"{name}_y_a", 0.0)
+            rate = constraint.target.rate
+
+            def offset(mbs, t, itemNumber, lOffset):
+                # the operations of ConstantRate.__call__, in its order
+                return -(start_value + rate * (t - start_time))
+
+            function = CreateSymbolicUserFunction(mbs, offset, "offsetUserFunction", item)
+            mbs.SetObjectParameter(item, "offsetUserFunction", function)
+            self._symbolic_functions.append(function)
+            self._compiled_offsets[name] = (start_time, start_value)
+            return item
+        block = block_of(blocks, row)
+        start, stop = blocks[block]
+        return mbs.AddObject(
+            items.CoordinateVectorConstraint(
+                markerNumbers=[block_markers[block], ground_coordinates],
+                scalingMarker0=np.atleast_2d(row[start:stop]),
+                scalingMarker1=np.zeros((1, 0)),
+                offset=[0.0],
+                activeConnector=False,
+            )
+        )
 
     def _add_guide(self, contacts, ground_coordinate, ground_coordinates):
         """Guide coordinate on the guide motion and one connector per contact (limit stops, or the compiled law)."""

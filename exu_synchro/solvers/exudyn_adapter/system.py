@@ -20,7 +20,6 @@ from ..switching import project_velocities
 from .items import (
     COMPILED_BODY_SIZE,
     ItemBuilder,
-    block_of,
     body_blocks,
     exu,
     is_sparse,
@@ -104,26 +103,18 @@ class ExudynSystem(ItemBuilder):
         #: what the body's Jacobian callback returns when no law of the phase acts on it (K and D are Exudyn's)
         self._no_force_jacobian = body_matrix(np.zeros((n, n)))
         self._phase_force = None
-        self._constraint_objects = {}
-        block_markers = [mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=node)) for node in self._body_nodes]
-        for name, constraint in model.constraints.items():
-            row = np.asarray(constraint.row, dtype=float)
-            block = block_of(blocks, row)
-            start, stop = blocks[block]
-            self._constraint_objects[name] = mbs.AddObject(
-                items.CoordinateVectorConstraint(
-                    markerNumbers=[block_markers[block], ground_marker],
-                    scalingMarker0=np.atleast_2d(row[start:stop]),
-                    scalingMarker1=np.zeros((1, 0)),
-                    offset=[0.0],
-                    activeConnector=False,
-                )
-            )
         self.guides = []  # (node, coordinate, motion, timed) until Assemble assigns the indices
         # the compiled expressions must live as long as the items that evaluate them
         self._symbolic_functions = []
         self._guide_functions = []
         ground_coordinate = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+        #: name -> (activation time, activation value) symbolic variables of the constraints with a compiled offset
+        self._compiled_offsets = {}
+        block_markers = [mbs.AddMarker(items.MarkerNodeCoordinates(nodeNumber=node)) for node in self._body_nodes]
+        self._constraint_objects = {
+            name: self._add_constraint(name, constraint, blocks, block_markers, ground_coordinate, ground_marker)
+            for name, constraint in model.constraints.items()
+        }
         #: (link node, driver) per guide moved by a coordinate, until Assemble assigns the copy's index
         self._driven_links = []
         for contacts in model.contacts:
@@ -177,12 +168,12 @@ class ExudynSystem(ItemBuilder):
         #: the snapshot just restored, until the next initialisation; (snapshot, time, phase, consistent
         #: accelerations) of the last restored snapshot initialised (:meth:`_initialize_at`)
         self._restored = self._consistent = None
-        #: (constraint object, target, activation time, activation value) of the active moving targets
+        #: (constraint object, target, activation time, activation value) of the active moving targets not compiled
         self._moving = []
         self._observer = None
         # the observer looks at each step's state after the step (PostStep: Exudyn's start-of-step state is then
         # still the previous step's, and a stop there leaves the system at the observed state); moving constraint
-        # targets are written before each step, with the step's end time (PreStep, set while one is active)
+        # targets not compiled are written before each step, with the step's end time (PreStep, set while one is active)
         mbs.SetPostStepUserFunction(self._post_step)
         self._solver.InitializeSolver(mbs, simulation)
 
@@ -267,12 +258,12 @@ class ExudynSystem(ItemBuilder):
             self.mbs.SetObjectParameter(connector, "activeConnector", phase in compiled.phases)
         for item, load in self._time_loads:
             self.mbs.SetLoadParameter(item, "load", 1.0 if phase in load.phases else 0.0)
-        # only a moving target needs its offset written before every step
+        # only a moving target that is not compiled needs its offset written before every step
         constraints = self.model.constraints
         self._moving = [
             (self._constraint_objects[name], constraints[name].target, *start)
             for name, start in self._active.items()
-            if constraints[name].target is not hold
+            if constraints[name].target is not hold and name not in self._compiled_offsets
         ]
         self.mbs.SetPreStepUserFunction(self._pre_step if self._moving else 0)
         self.set_offsets(t)
@@ -290,6 +281,10 @@ class ExudynSystem(ItemBuilder):
         # Exudyn's equation is row.q + offset = 0: offset = -target; a held one keeps its activation offset
         for name, (t0, y0) in self._active.items():
             target = self.model.constraints[name].target
+            if name in self._compiled_offsets:
+                for variable, value in zip(self._compiled_offsets[name], (t0, y0)):
+                    variable.SetValue(value)
+                continue
             if target is hold and self._offsets_written.get(name) == y0:
                 continue
             value = target(t, t0, y0)[0]
@@ -552,9 +547,10 @@ class ExudynSystem(ItemBuilder):
 
         Every phase gets its items as on the fast path (its constraints, compiled forces and compiled laws, the
         guide contacts throughout) but no Python callback at all: the phase starts at the given time whatever the
-        state, its constraints start where the coordinates are, moving targets keep the offset of the phase's start,
-        no velocity jump is applied, and a failing step is halved by Exudyn's own adaptive step. The result is the
-        cost of the same items over the same spans, not a simulation. Returns the number of steps taken.
+        state, its constraints start where the coordinates are, moving targets not compiled keep the offset of the
+        phase's start (a compiled one moves: the synchronizer's sleeve turns), no velocity jump is applied, and a
+        failing step is halved by Exudyn's own adaptive step. The result is the cost of the same items over the same
+        spans, not a simulation. Returns the number of steps taken.
         """
         integration = self._simulation.timeIntegration
         integration.adaptiveStep = True
@@ -574,7 +570,7 @@ class ExudynSystem(ItemBuilder):
         return steps
 
     def _without_step_callbacks(self):
-        """No Python call before or after a step (the bare baselines): moving targets keep their offsets."""
+        """No Python call before or after a step (the bare baselines): moving targets not compiled keep their offset."""
         self.mbs.SetPreStepUserFunction(0)
         self.mbs.SetPostStepUserFunction(0)
 
