@@ -177,7 +177,7 @@ def test_radau5_and_the_fast_path_agree_on_a_whole_change(path, strike_step_ms):
 def test_the_six_speed_run_costs_less_than_ten_times_five_engagement_strokes():
     """CPU time (the machine is shared: wall time measures the other jobs too); BLAS runs on one thread.
 
-    Issue 16 asks for 5x, measured by bench/gear_change.py (a benchmark, not a test: 4.1-4.7x in the
+    Issue 16 asks for 5x, measured by bench/gear_change.py (a benchmark, not a test: 4.1-4.8x in the
     thirteenth session, 8-9x at a fixed 0.01 ms). This bound keeps the contact-driven step from falling back
     to the fixed step's cost on a machine whose load varies between the two timings.
     """
