@@ -173,9 +173,10 @@ def _engage(case, index: int, integrator: str, options: dict, halvings: int, dis
         steps = handed_over_steps(case, in_case, in_model)
     label = f"{old}->{new} into gear {new}:"
     in_history = _integrate(in_model, in_case, integrator, options, steps, halvings, label)
-    engagement = RESULTS["gearshift"](in_case, in_model, in_history)
     names = [groove.name for groove in case.drum.grooves]
     into = Stroke(in_stroke, names[in_stroke.groove], in_case, in_model, in_history, start=stage.lead + stage.end_time)
+    # the stroke has evaluated the model's series: the engagement's result takes them
+    engagement = RESULTS["gearshift"](in_case, in_model, in_history, evaluated=into.series)
     return ChangeRun(old, new, stage, out, into, engagement)
 
 

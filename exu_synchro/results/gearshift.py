@@ -36,15 +36,20 @@ def _motor_metrics(cam_angle, cam_speed, seed_phase, works) -> dict:
     }
 
 
-def gearshift_series(model, history: RawHistory) -> RunSeries:
-    """The declared series, the reported and the engine phase at every sample, the reported phases, the pin rows."""
-    return reported_series(model, history, PER_SAMPLE_ROWS)
+def gearshift_series(model, history: RawHistory, evaluated=None) -> RunSeries:
+    """The declared series, the reported and the engine phase at every sample, the reported phases, the pin rows
+    (``evaluated``: as in :func:`~exu_synchro.results.result.reported_series`)."""
+    return reported_series(model, history, PER_SAMPLE_ROWS, evaluated)
 
 
-def gearshift_result(case, model, history: RawHistory) -> GearshiftResult:
-    """Named series, pin node loads, wear and the summary metrics of a gearshift run."""
+def gearshift_result(case, model, history: RawHistory, evaluated=None) -> GearshiftResult:
+    """Named series, pin node loads, wear and the summary metrics of a gearshift run.
+
+    ``evaluated``: the model's declared series already evaluated on ``history`` (a gear change's engaging
+    stroke has them), not evaluated again.
+    """
     t = history.time
-    run = gearshift_series(model, history)
+    run = gearshift_series(model, history, evaluated)
     series, phases, rows = run.series, run.phases, run.rows
     node_loads = rows["node_loads"]
     contact = series["pin_contact_force"]

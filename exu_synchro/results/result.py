@@ -289,12 +289,14 @@ def reported_phases(model, history) -> list[PhaseInterval]:
     return phases
 
 
-def reported_series(model, history, row_names=()) -> RunSeries:
+def reported_series(model, history, row_names=(), evaluated=None) -> RunSeries:
     """The declared series with the reported and the engine phase at every sample, and the reported phases.
 
     The declared series named in ``row_names`` (a row per sample, shape (N, k)) become the run's rows.
+    ``evaluated``: the declared series already evaluated on this history (:func:`evaluate_outputs`), taken as
+    they are instead of evaluating them again.
     """
-    series = evaluate_outputs(model, history)
+    series = evaluate_outputs(model, history) if evaluated is None else dict(evaluated)
     rows = {name: series.pop(name) for name in row_names}
     engine_phase = history.phase_names().astype(str)
     # a few engine phases over thousands of samples: map each name once
