@@ -164,8 +164,8 @@ def hold(t: float, t_activation: float, value_at_activation: float) -> tuple:
 class ConstantRate:
     """Target moving at a constant ``rate`` from its activation value: ``y0 + rate (t - t_a)`` (prescribed speed).
 
-    A :data:`ConstraintTarget`. Being a plain description, the Exudyn adapter evaluates it in C++ (a
-    compiled offset on the constraint) instead of writing the offset from Python before every step.
+    A :data:`ConstraintTarget`. It is plain data, so the Exudyn adapter evaluates it in C++ (a compiled
+    offset on the constraint) instead of writing the offset from Python before every step.
     """
 
     rate: float

@@ -1,12 +1,13 @@
 """The Exudyn items a phase model is assembled from, and the solver settings (Exudyn is imported here).
 
 :class:`ItemBuilder` is the half of :class:`~exu_synchro.solvers.exudyn_adapter.system.ExudynSystem` that adds
-items: a guide coordinate per :class:`~exu_synchro.models.guide_contacts.GuideContacts` (on a compiled motion in time,
-or tied to its driver coordinate) with one limit-stop connector per contact (a spring-damper with the compiled
-law when the contacts have a nonlinear one), a connector on a massless copy
-per :class:`~exu_synchro.models.phases.CompiledForce`, and a phase's
-:class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled into the body's force function. The body's
-matrices go to Exudyn dense or as sparse triplets (:func:`is_sparse`), on one node per block of coordinates
+items: a constraint object per constraint of the catalogue (its offset compiled for a constant rate on one
+coordinate), a guide coordinate per :class:`~exu_synchro.models.guide_contacts.GuideContacts` (on a compiled motion
+in time, or tied to its driver coordinate) with one limit-stop connector per contact (a spring-damper with the
+compiled law when the contacts have a nonlinear one), a connector on a massless copy per
+:class:`~exu_synchro.models.phases.CompiledForce`, and a phase's
+:class:`~exu_synchro.models.compiled_laws.PhaseLaws` compiled into the body's force function. The body's matrices go
+to Exudyn dense or as sparse triplets (:func:`is_sparse`), on one node per block of coordinates
 (:func:`body_blocks`).
 """
 
@@ -169,7 +170,8 @@ class ItemBuilder:
 
     Mixed into :class:`~exu_synchro.solvers.exudyn_adapter.system.ExudynSystem`, whose constructor sets what these
     methods read (``mbs``, ``model``, the body's ``_coordinate_nodes``, the force object ``_force_object``) and
-    the lists they fill (``guides``, ``_copies``, ``_driven_links``, ``_symbolic_functions``, ``_guide_functions``).
+    the lists they fill (``guides``, ``_copies``, ``_driven_links``, ``_symbolic_functions``, ``_guide_functions``,
+    ``_compiled_offsets``).
     """
 
     def _add_constraint(self, name, constraint, blocks, block_markers, ground_coordinate, ground_coordinates):
