@@ -109,15 +109,16 @@ def handed_over_steps(case, in_case, in_model) -> dict | None:
     if contact_step_size is None:
         return None
     own = in_case.simulation.contact_step_size
-    if own is not None:
-        return {"step_size": in_case.simulation.step_size, "contact_step_size": min(own, contact_step_size)}
-    free_push = in_model.report_phase(in_model.initial_phase)
-    phases = tuple(name for name in in_model.phases if in_model.report_phase(name) == free_push)
-    return {
+    steps = {
         "step_size": in_case.simulation.step_size,
-        "contact_step_size": contact_step_size,
-        "contact_step_phases": phases,
+        "contact_step_size": contact_step_size if own is None else min(own, contact_step_size),
     }
+    if own is None:
+        free_push = in_model.report_phase(in_model.initial_phase)
+        steps["contact_step_phases"] = tuple(
+            name for name in in_model.phases if in_model.report_phase(name) == free_push
+        )
+    return steps
 
 
 def stroke_options(stroke_case, integrator: str, options: dict, steps: dict | None) -> dict:

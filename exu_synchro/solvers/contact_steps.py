@@ -59,8 +59,8 @@ class ContactDrivenSteps:
         self.fine = fine if self.enabled else self.steady
         self.current = self.fine
         phases = settings.contact_step_phases
-        if phases is not None and not set(phases) <= set(model.phases):
-            unknown = sorted(set(phases) - set(model.phases))
+        unknown = sorted(set(phases or ()) - set(model.phases))
+        if unknown:
             raise ValueError(f"contact_step_phases: {unknown} are not phases of the model ({sorted(model.phases)})")
         self._phases = None if phases is None else frozenset(phases)
         #: whether the present phase takes the contact step

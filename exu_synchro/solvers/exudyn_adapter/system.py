@@ -246,6 +246,9 @@ class ExudynSystem(ItemBuilder):
             is_wanted = name in wanted
             if is_wanted and name not in self._active:
                 self._active[name] = (t, activation_values[name])
+                # a compiled offset reads its activation from its symbolic variables: written once, here
+                for variable, value in zip(self._compiled_offsets.get(name, ()), self._active[name]):
+                    variable.SetValue(value)
             elif not is_wanted:
                 self._active.pop(name, None)
                 self._offsets_written.pop(name, None)
@@ -282,9 +285,7 @@ class ExudynSystem(ItemBuilder):
         for name, (t0, y0) in self._active.items():
             target = self.model.constraints[name].target
             if name in self._compiled_offsets:
-                for variable, value in zip(self._compiled_offsets[name], (t0, y0)):
-                    variable.SetValue(value)
-                continue
+                continue  # Exudyn evaluates it (its activation written by :meth:`activate`)
             if target is hold and self._offsets_written.get(name) == y0:
                 continue
             value = target(t, t0, y0)[0]
