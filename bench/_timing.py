@@ -31,14 +31,16 @@ def best_of(repeat, *functions, clock=time.perf_counter):
     return [(min(record), statistics.median(record)) for record in times]
 
 
-def time_paths(case_path, build_model, repeat, radau_repeat, clock=time.perf_counter, overrides=None):
+def time_paths(case_path, build_model, repeat, radau_repeat, clock=time.perf_counter, overrides=None, reads=False):
     """Time a case on the fast path, on RADAU5 and on the bare Exudyn model of the same size.
 
     The bare model is the same Exudyn system (node, matrices, the C++ items of
     guide contacts and compiled forces, constraint objects) with the simulation's solver
     settings and the same steps over the simulated time, run by Exudyn's
     ``SolveDynamic`` without any Python callback. ``clock`` as in :func:`best_of`;
-    ``overrides`` (dotted field -> value) change the case. Returns the case,
+    ``overrides`` (dotted field -> value) change the case; ``reads`` also times
+    the bare model with a Python step function that only reads Exudyn's state
+    (key ``"bare_reads"``: the floor of any observer of every step). Returns the case,
     the fast-path result, ``{path: (best, median)}`` and the bare model's
     step count.
     """
@@ -52,12 +54,14 @@ def time_paths(case_path, build_model, repeat, radau_repeat, clock=time.perf_cou
     shift_time = result.metrics["shift_time"]
     bare_steps = []
 
-    def bare():
-        bare_steps.append(
-            ExudynSystem(build_model(case), settings, with_user_function=False).solve_steps_bare(shift_time)
-        )
+    def bare(read_state_each_step=False):
+        system = ExudynSystem(build_model(case), settings, with_user_function=False)
+        bare_steps.append(system.solve_steps_bare(shift_time, read_state_each_step))
 
-    timings = dict(zip(("bare", "exudyn"), best_of(repeat, bare, lambda: simulate(case), clock=clock)))
+    paths = {"bare": bare, "exudyn": lambda: simulate(case)}
+    if reads:
+        paths["bare_reads"] = lambda: bare(read_state_each_step=True)
+    timings = dict(zip(paths, best_of(repeat, *paths.values(), clock=clock)))
     timings["radau"] = best_of(radau_repeat, lambda: simulate(case, "radau"), clock=clock)[0]
     return case, result, timings, bare_steps[-1]
 

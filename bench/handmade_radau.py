@@ -32,7 +32,12 @@ evaluation) are timed per simulated second and divided by the hand-made
 model's, measured in the same process in turn with them (bench/_timing.py).
 The fast path is timed a second way, like the hand-made model (which builds
 its matrices and integrates, but evaluates no results): building its model
-and integrating it, without the result series, wear and summary.
+and integrating it, without the result series, wear and summary. The bare
+Exudyn model of each case (``bench/shift.py``: the same items and steps, no
+Python at all) is timed too: where the fast path takes the bare model's steps
+(the cycloidal family; a constant-speed case's bare model, at its steady step
+throughout, is slower than its fast path), hand/bare bounds what any fast path
+on this engine at the case's step can reach against the hand-made model.
 Targets (issue 11): fast path at least 20x faster per simulated second than
 the hand-made model; the reference no slower.
 
@@ -61,8 +66,14 @@ from exu_synchro import load_case, simulate
 from exu_synchro.models import build_model
 from exu_synchro.models.gearshift import build_gearshift_model
 from exu_synchro.physics.gearbox import Gearbox
-from exu_synchro.simulation import GEARSHIFT_REFERENCE_TOLERANCES, integrator_options, reference_tolerances
+from exu_synchro.simulation import (
+    GEARSHIFT_REFERENCE_TOLERANCES,
+    exudyn_settings,
+    integrator_options,
+    reference_tolerances,
+)
 from exu_synchro.solvers import integrate
+from exu_synchro.solvers.exudyn_adapter import ExudynSystem
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 HANDMADE_CASE = CASES / "robotized_2to3_cycloidal.toml"
@@ -294,17 +305,23 @@ def main():
             f"reference {radau:.2f} s: the reference is {hand / radau:.2f}x the hand-made model's speed"
         )
         print(f"times per simulated second are {'CPU' if arguments.cpu else 'wall'} seconds")
-        header = (("sim ms", 8), ("hand s/s", 10), ("fast s/s", 10), ("run only", 10), ("radau s/s", 11))
-        header += (("hand/fast", 11), ("(run only)", 11), ("hand/radau", 12))
+        header = (("sim ms", 8), ("hand s/s", 10), ("fast s/s", 10), ("run only", 10), ("bare s/s", 10))
+        header += (("radau s/s", 11), ("hand/fast", 11), ("(run only)", 11), ("hand/bare", 11), ("hand/radau", 12))
         print(f"{'case':<40}" + "".join(f"{title:>{width}}" for title, width in header))
         worst_fast, worst_run, worst_radau = math.inf, math.inf, math.inf
+        ceilings = []
         for case in cases:
-            simulated = simulate(case).history.time[-1]
-            (hand, _), (fast, _), (fast_run, _) = best_of(
+            result = simulate(case)
+            simulated = result.history.time[-1]
+            shift_time = result.metrics["shift_time"]
+            (hand, _), (fast, _), (fast_run, _), (bare, _) = best_of(
                 arguments.repeat,
                 lambda: HandmadeShift(handmade_case, tolerances).run(),
                 lambda case=case: simulate(case),
                 lambda case=case: integrate(build_model(case), "exudyn", **integrator_options(case, "exudyn")),
+                lambda case=case, end=shift_time: ExudynSystem(
+                    build_model(case), exudyn_settings(case), with_user_function=False
+                ).solve_steps_bare(end),
                 clock=clock,
             )
             (hand_again, _), (radau, _) = best_of(
@@ -314,18 +331,26 @@ def main():
                 clock=clock,
             )
             hand = min(hand, hand_again) / ends[2]
-            fast, fast_run, radau = fast / simulated, fast_run / simulated, radau / simulated
+            fast, fast_run, radau, bare = fast / simulated, fast_run / simulated, radau / simulated, bare / shift_time
             worst_fast, worst_radau = min(worst_fast, hand / fast), min(worst_radau, hand / radau)
             worst_run = min(worst_run, hand / fast_run)
+            if bare <= fast_run:
+                ceilings.append(hand / bare)
             print(
-                f"{case.name:<40}{simulated * 1e3:8.1f}{hand:10.2f}{fast:10.2f}{fast_run:10.2f}{radau:11.2f}"
-                f"{hand / fast:11.1f}{hand / fast_run:11.1f}{hand / radau:12.2f}"
+                f"{case.name:<40}{simulated * 1e3:8.1f}{hand:10.2f}{fast:10.2f}{fast_run:10.2f}{bare:10.2f}"
+                f"{radau:11.2f}{hand / fast:11.1f}{hand / fast_run:11.1f}{hand / bare:11.1f}{hand / radau:12.2f}"
             )
         print(
             f"targets: fast path >= 20x faster per simulated second {'met' if worst_fast >= 20.0 else 'NOT met'} "
             f"(worst {worst_fast:.1f}x; run only {worst_run:.1f}x); "
             f"reference no slower {'met' if worst_radau >= 1.0 else 'NOT met'} (worst {worst_radau:.2f}x)"
         )
+        if ceilings:
+            print(
+                f"ceiling: on the {len(ceilings)} of {len(cases)} cases whose bare Exudyn model (no Python at all, the "
+                f"case's step size) is faster than their fast path, it is {min(ceilings):.1f}-{max(ceilings):.1f}x "
+                "faster than the hand-made model"
+            )
 
 
 if __name__ == "__main__":

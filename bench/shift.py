@@ -11,7 +11,10 @@ over the simulated time (a step whose contacts do not settle is halved by
 Exudyn's adaptive step, as the fast path halves it; the fast path adds its
 event-location and ramp-up steps; both counts are printed), run by Exudyn's
 own ``SolveDynamic`` without any Python callback, in the same process; bare
-and fast path are timed in turn so that both see the same machine load. Targets (issue 4): fast path
+and fast path are timed in turn so that both see the same machine load. A
+third row runs the bare model with a Python step function that reads
+Exudyn's whole state after every step and does nothing else: no observer
+that looks at every step (the events' test, the record) can be faster. Targets (issue 4): fast path
 under 1 s and within 2x of
 the bare model; RADAU5 path under 10 s.
 
@@ -40,6 +43,7 @@ CASES = Path(__file__).resolve().parents[1] / "cases"
 CASE = CASES / "robotized_2to3_cycloidal.toml"
 LABELS = {
     "bare": "bare Exudyn (no Python callbacks)",
+    "bare_reads": "bare + a step function reading the state",
     "exudyn": "exudyn: phases, strikes, flank laws",
     "radau": "radau (RADAU5 reference)",
 }
@@ -63,7 +67,7 @@ def main():
 
 def report(path, repeat, clock, overrides=None):
     """Time one case on the three paths and print its table and targets."""
-    case, result, timings, bare_steps = time_paths(path, build_gearshift_model, repeat, 1, clock, overrides)
+    case, result, timings, bare_steps = time_paths(path, build_gearshift_model, repeat, 1, clock, overrides, reads=True)
     size = len(build_gearshift_model(case).coordinate_names)
     print(
         f"{case.name}: {size} coordinates, {result.metrics['shift_time'] * 1e3:.1f} ms simulated, "

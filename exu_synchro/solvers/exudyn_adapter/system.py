@@ -575,13 +575,15 @@ class ExudynSystem(ItemBuilder):
         self.mbs.SetPreStepUserFunction(0)
         self.mbs.SetPostStepUserFunction(0)
 
-    def solve_steps_bare(self, end_time: float) -> int:
+    def solve_steps_bare(self, end_time: float, read_state_each_step: bool = False) -> int:
         """Run Exudyn's own ``SolveDynamic`` over ``end_time`` at the step size (benchmark baseline).
 
         A step that fails (Newton, or guide contacts that do not settle) is halved by Exudyn's own adaptive
         step, as the integrator would halve it. No phase is entered: the constraints stay off, and of the compiled
         forces only those that act in every phase are on (a motor's torque line: without it the cam would not
-        turn). Returns the number of steps taken.
+        turn). ``read_state_each_step``: a Python step function reads Exudyn's whole state after every step and
+        does nothing else, the least any observer of every step does (the benchmarks' floor of the fast path's
+        observer). Returns the number of steps taken.
         """
         for connector, compiled in self._compiled:
             if set(compiled.phases) >= set(self.model.phases):
@@ -590,6 +592,9 @@ class ExudynSystem(ItemBuilder):
         simulation = simulation_settings(self.settings, end_time, steps, bool(self.model.contacts))
         simulation.timeIntegration.adaptiveStep = True
         self._without_step_callbacks()
+        if read_state_each_step:
+            read = self._data.GetSystemState
+            self.mbs.SetPostStepUserFunction(lambda mbs, t: bool(read()))
         self.mbs.SolveDynamic(simulation, storeSolver=True)
         # the step index counts from 1
         return self.mbs.sys["dynamicSolver"].it.currentStepIndex - 1

@@ -51,3 +51,19 @@ def test_the_phase_by_phase_bare_run_switches_the_items_and_calls_no_python():
     assert x - y == pytest.approx(SPEED * TIE_TIME, rel=1e-9)
     shared_speed = SPEED * MASS_X / (MASS_X + MASS_Y)
     assert system.velocities() == pytest.approx([shared_speed, shared_speed], rel=1e-6)
+
+
+@pytest.mark.parametrize("reads", [False, True])
+def test_the_bare_run_coasts_and_its_state_reads_change_nothing(reads):
+    """``solve_steps_bare`` enters no phase: ``x`` coasts at ``v0`` over the whole span. With a step
+    function that reads the state (the benchmarks' floor of an observer) the run is the same, to the bit."""
+    system = ExudynSystem(coast_and_tie_model(), SolverSettings(step_size=STEP), with_user_function=False)
+    steps = system.solve_steps_bare(END_TIME, read_state_each_step=reads)
+    assert steps == round(END_TIME / STEP)
+    assert (system.mbs.GetPostStepUserFunction() != 0) == reads
+    x, y = system.positions()
+    assert (x, y) == (pytest.approx(SPEED * END_TIME, rel=1e-9), 0.0)
+    unread = ExudynSystem(coast_and_tie_model(), SolverSettings(step_size=STEP), with_user_function=False)
+    unread.solve_steps_bare(END_TIME)
+    assert np.array_equal(system.positions(), unread.positions())
+    assert np.array_equal(system.velocities(), unread.velocities())

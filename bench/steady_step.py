@@ -1,0 +1,100 @@
+"""Benchmark: the shipped robotized cases at a coarse steady step, the contact step where the pin's contacts change.
+
+A design study runs thousands of shifts; most of a shift's steps are spent
+where nothing changes fast (the free push and the synchronization, the pin
+resting on a flank). The contact-driven step (``simulation.contact_step_size_ms``,
+:mod:`exu_synchro.solvers.contact_steps`) takes a fine step only where a
+groove contact opens or closes. This script runs every shipped robotized case
+twice, in turn in one process:
+
+- as shipped;
+- with ``simulation.step_size_ms`` set to ``--steady`` (default 0.2 ms) and
+  ``simulation.contact_step_size_ms`` to the case's finest step (its contact
+  step if it has one, else its step size).
+
+It prints the steps, the time ratio and, for the key results, the largest
+relative change against the shipped run, and the energy balance of both. The
+ring-contact pin force is printed apart: it is one sample of the pin force
+at the ring contact, where the pin rings, and moves by 2 % between 0.05 and
+0.025 ms on the shipped 2->3 cycloidal case already.
+
+    OPENBLAS_NUM_THREADS=1 python bench/steady_step.py [--steady MS] [--repeat N] [--cases GLOB] [--cpu]
+"""
+
+import argparse
+import time
+import warnings
+from pathlib import Path
+
+# the script's own folder is on sys.path when it runs as `python bench/NAME.py`
+from _timing import best_of
+
+from exu_synchro import load_case, simulate
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+#: results compared with the shipped run (relative change)
+KEYS = (
+    "synchronization_time",
+    "shift_time",
+    "peak_pin_force",
+    "peak_shift_force",
+    "peak_strike_speed",
+    "cam_work",
+    "friction_work",
+    "wear_total",
+)
+
+
+def coarse(case, steady_ms: float):
+    """The case at the steady step ``steady_ms``, its finest step taken where a groove contact changes."""
+    simulation = case.simulation
+    fine = simulation.contact_step_size_ms or simulation.step_size_ms
+    return case.updated({"simulation.step_size_ms": steady_ms, "simulation.contact_step_size_ms": fine})
+
+
+def largest_change(shipped: dict, other: dict) -> tuple[str, float]:
+    """The result of :data:`KEYS` that moved most, and its relative change."""
+    changes = {key: abs(other[key] - shipped[key]) / abs(shipped[key]) for key in KEYS if shipped[key]}
+    key = max(changes, key=changes.get)
+    return key, changes[key]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steady", type=float, default=0.2, help="steady step [ms] (default 0.2)")
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--cases", default="robotized_*.toml", help="glob of the shipped cases to run")
+    parser.add_argument("--cpu", action="store_true", help="time this process's CPU, not the wall (shared machine)")
+    arguments = parser.parse_args()
+    clock = time.process_time if arguments.cpu else time.perf_counter
+    print(
+        f"steady step {arguments.steady:g} ms; times are {'CPU' if arguments.cpu else 'wall'} seconds, best of "
+        f"{arguments.repeat}"
+    )
+    print(
+        f"{'case':<36}{'steps':>12}{'shipped s':>11}{'coarse s':>10}{'speed-up':>10}"
+        f"{'largest change':>38}{'ring force':>12}{'energy balance':>22}"
+    )
+    for path in sorted(CASES.glob(arguments.cases)):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            case = load_case(path)
+        other = coarse(case, arguments.steady)
+        shipped_result, coarse_result = simulate(case), simulate(other)
+        (shipped_time, _), (coarse_time, _) = best_of(
+            arguments.repeat, lambda case=case: simulate(case), lambda other=other: simulate(other), clock=clock
+        )
+        shipped, changed = shipped_result.metrics, coarse_result.metrics
+        key, change = largest_change(shipped, changed)
+        ring = (changed["pin_force_at_ring_contact"] - shipped["pin_force_at_ring_contact"]) / abs(
+            shipped["pin_force_at_ring_contact"]
+        )
+        print(
+            f"{case.name:<36}{shipped['steps']:>6}/{changed['steps']:<5}{shipped_time:11.3f}{coarse_time:10.3f}"
+            f"{shipped_time / coarse_time:9.2f}x{key:>27} {change:9.1e}{ring:+12.1e}"
+            f"{shipped['energy_balance_error']:11.1e}/{changed['energy_balance_error']:.1e}"
+        )
+
+
+if __name__ == "__main__":
+    main()
