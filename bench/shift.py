@@ -66,7 +66,7 @@ def main():
 
 
 def report(path, repeat, clock, overrides=None):
-    """Time one case on the three paths and print its table and targets."""
+    """Time one case on the fast path, RADAU5 and the two bare runs; print its table and targets."""
     case, result, timings, bare_steps = time_paths(path, build_gearshift_model, repeat, 1, clock, overrides, reads=True)
     size = len(build_gearshift_model(case).coordinate_names)
     print(

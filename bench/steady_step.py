@@ -8,9 +8,10 @@ groove contact opens or closes. This script runs every shipped robotized case
 twice, in turn in one process:
 
 - as shipped;
-- with ``simulation.step_size_ms`` set to ``--steady`` (default 0.2 ms) and
-  ``simulation.contact_step_size_ms`` to the case's finest step (its contact
-  step if it has one, else its step size).
+- with ``simulation.step_size_ms`` set to ``--steady`` (default 0.1 ms, the
+  design studies' recipe: ``exu_synchro.simulation.with_coarse_steady_step``)
+  and ``simulation.contact_step_size_ms`` to the case's finest step (its
+  contact step if it has one, else its step size).
 
 It prints the steps, the time ratio and, for the key results, the largest
 relative change against the shipped run, and the energy balance of both. The
@@ -30,38 +31,23 @@ from pathlib import Path
 from _timing import best_of
 
 from exu_synchro import load_case, simulate
+from exu_synchro.simulation import STUDY_KEY_RESULTS, STUDY_STEADY_STEP_MS, with_coarse_steady_step
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
-#: results compared with the shipped run (relative change)
-KEYS = (
-    "synchronization_time",
-    "shift_time",
-    "peak_pin_force",
-    "peak_shift_force",
-    "peak_strike_speed",
-    "cam_work",
-    "friction_work",
-    "wear_total",
-)
-
-
-def coarse(case, steady_ms: float):
-    """The case at the steady step ``steady_ms``, its finest step taken where a groove contact changes."""
-    simulation = case.simulation
-    fine = simulation.contact_step_size_ms or simulation.step_size_ms
-    return case.updated({"simulation.step_size_ms": steady_ms, "simulation.contact_step_size_ms": fine})
 
 
 def largest_change(shipped: dict, other: dict) -> tuple[str, float]:
-    """The result of :data:`KEYS` that moved most, and its relative change."""
-    changes = {key: abs(other[key] - shipped[key]) / abs(shipped[key]) for key in KEYS if shipped[key]}
+    """The key result (``STUDY_KEY_RESULTS``) that moved most, and its relative change."""
+    changes = {key: abs(other[key] - shipped[key]) / abs(shipped[key]) for key in STUDY_KEY_RESULTS if shipped[key]}
     key = max(changes, key=changes.get)
     return key, changes[key]
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steady", type=float, default=0.2, help="steady step [ms] (default 0.2)")
+    parser.add_argument(
+        "--steady", type=float, default=STUDY_STEADY_STEP_MS, help=f"steady step [ms] (default {STUDY_STEADY_STEP_MS})"
+    )
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--cases", default="robotized_*.toml", help="glob of the shipped cases to run")
     parser.add_argument("--cpu", action="store_true", help="time this process's CPU, not the wall (shared machine)")
@@ -79,7 +65,7 @@ def main():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             case = load_case(path)
-        other = coarse(case, arguments.steady)
+        other = with_coarse_steady_step(case, arguments.steady)
         shipped_result, coarse_result = simulate(case), simulate(other)
         (shipped_time, _), (coarse_time, _) = best_of(
             arguments.repeat, lambda case=case: simulate(case), lambda other=other: simulate(other), clock=clock

@@ -46,6 +46,9 @@ __all__ = [
     "MAX_STEP_HALVINGS",
     "refined_options",
     "OBSERVING_OPTIONS",
+    "with_coarse_steady_step",
+    "STUDY_STEADY_STEP_MS",
+    "STUDY_KEY_RESULTS",
 ]
 
 #: how often a run whose energy balance does not close is repeated with a refined step
@@ -74,6 +77,44 @@ def exudyn_settings(case) -> SolverSettings:
             absolute = 1e-8
         return SolverSettings(**step, newton_relative_tolerance=1e-8, newton_absolute_tolerance=absolute)
     return SolverSettings(**step)
+
+
+#: the steady step [ms] of the design studies' recipe (:func:`with_coarse_steady_step`)
+STUDY_STEADY_STEP_MS = 0.1
+#: the results whose change the recipe's accuracy is stated on (docs/gearshift.md)
+STUDY_KEY_RESULTS = (
+    "synchronization_time",
+    "shift_time",
+    "peak_pin_force",
+    "peak_shift_force",
+    "peak_strike_speed",
+    "cam_work",
+    "friction_work",
+    "wear_total",
+)
+
+
+def with_coarse_steady_step(case, steady_step_ms: float = STUDY_STEADY_STEP_MS):
+    """A robotized shift stepped at ``steady_step_ms`` [ms] except where a groove contact opens or closes.
+
+    The design studies' recipe (docs/gearshift.md, "A coarse steady step for
+    design studies"): ``simulation.step_size_ms`` becomes the steady step and
+    ``simulation.contact_step_size_ms`` the case's finest step (its contact
+    step if it has one, else its step), which the contact-driven step takes
+    around every change of a flank contact. A study file gets the same from
+    ``[fixed.simulation]``. The case's other values are kept.
+
+    Raises
+    ------
+    ValueError
+        If the case is not a robotized shift (only its model has the groove
+        contacts the contact step follows).
+    """
+    if case.kind != "gearshift":
+        raise ValueError(f"a coarse steady step needs a robotized shift (kind 'gearshift'), not kind {case.kind!r}")
+    simulation = case.simulation
+    fine = simulation.contact_step_size_ms or simulation.step_size_ms
+    return case.updated({"simulation.step_size_ms": steady_step_ms, "simulation.contact_step_size_ms": fine})
 
 
 def integrator_options(case, integrator: str, **options) -> dict:
