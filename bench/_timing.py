@@ -31,6 +31,12 @@ def best_of(repeat, *functions, clock=time.perf_counter):
     return [(min(record), statistics.median(record)) for record in times]
 
 
+def bare_run(case, build_model, end_time: float, read_state_each_step: bool = False) -> int:
+    """The bare Exudyn model of ``case`` over ``end_time`` [s] (:func:`time_paths`); returns its step count."""
+    system = ExudynSystem(build_model(case), exudyn_settings(case), with_user_function=False)
+    return system.solve_steps_bare(end_time, read_state_each_step)
+
+
 def time_paths(case_path, build_model, repeat, radau_repeat, clock=time.perf_counter, overrides=None, reads=False):
     """Time a case on the fast path, on RADAU5 and on the bare Exudyn model of the same size.
 
@@ -50,13 +56,11 @@ def time_paths(case_path, build_model, repeat, radau_repeat, clock=time.perf_cou
     if overrides:
         case = case.updated(overrides)
     result = simulate(case)
-    settings = exudyn_settings(case)
     shift_time = result.metrics["shift_time"]
     bare_steps = []
 
     def bare(read_state_each_step=False):
-        system = ExudynSystem(build_model(case), settings, with_user_function=False)
-        bare_steps.append(system.solve_steps_bare(shift_time, read_state_each_step))
+        bare_steps.append(bare_run(case, build_model, shift_time, read_state_each_step))
 
     paths = {"bare": bare, "exudyn": lambda: simulate(case)}
     if reads:

@@ -56,7 +56,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from _timing import best_of
+from _timing import bare_run, best_of
 from scipy.integrate import solve_ivp
 from threadpoolctl import threadpool_limits
 
@@ -66,14 +66,8 @@ from exu_synchro import load_case, simulate
 from exu_synchro.models import build_model
 from exu_synchro.models.gearshift import build_gearshift_model
 from exu_synchro.physics.gearbox import Gearbox
-from exu_synchro.simulation import (
-    GEARSHIFT_REFERENCE_TOLERANCES,
-    exudyn_settings,
-    integrator_options,
-    reference_tolerances,
-)
+from exu_synchro.simulation import GEARSHIFT_REFERENCE_TOLERANCES, integrator_options, reference_tolerances
 from exu_synchro.solvers import integrate
-from exu_synchro.solvers.exudyn_adapter import ExudynSystem
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 HANDMADE_CASE = CASES / "robotized_2to3_cycloidal.toml"
@@ -319,9 +313,7 @@ def main():
                 lambda: HandmadeShift(handmade_case, tolerances).run(),
                 lambda case=case: simulate(case),
                 lambda case=case: integrate(build_model(case), "exudyn", **integrator_options(case, "exudyn")),
-                lambda case=case, end=shift_time: ExudynSystem(
-                    build_model(case), exudyn_settings(case), with_user_function=False
-                ).solve_steps_bare(end),
+                lambda case=case, end=shift_time: bare_run(case, build_model, end),
                 clock=clock,
             )
             (hand_again, _), (radau, _) = best_of(

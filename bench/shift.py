@@ -12,7 +12,7 @@ Exudyn's adaptive step, as the fast path halves it; the fast path adds its
 event-location and ramp-up steps; both counts are printed), run by Exudyn's
 own ``SolveDynamic`` without any Python callback, in the same process; bare
 and fast path are timed in turn so that both see the same machine load. A
-third row runs the bare model with a Python step function that reads
+second row runs the bare model with a Python step function that reads
 Exudyn's whole state after every step and does nothing else: no observer
 that looks at every step (the events' test, the record) can be faster. Targets (issue 4): fast path
 under 1 s and within 2x of
