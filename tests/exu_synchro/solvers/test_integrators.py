@@ -17,7 +17,7 @@ from exu_synchro import simulate
 from exu_synchro.cases import parse_case, read_case_data
 from exu_synchro.models.phases import Constraint, Event, Phase, PhaseModel
 from exu_synchro.solvers import SimulationError, integrate
-from exu_synchro.solvers.radau import _past_the_crossing
+from exu_synchro.solvers.radau import _past_the_crossing, _radau_with_direct_lapack
 from exu_synchro.solvers.switching import project_velocities
 
 FORCE, MASS_X, MASS_Y, DISTANCE = 10.0, 2.0, 1.0, 0.01
@@ -185,6 +185,47 @@ def test_radau_resumes_a_re_entered_phase_past_the_crossing():
     t_resumed, y_resumed = _past_the_crossing(rising, solution.sol, early, solution.sol(early))
     assert rising(early, solution.sol(early)) < 0.0 < rising(t_resumed, y_resumed)
     assert t_resumed - early < 64 * np.spacing(root)
+
+
+def _stiff_pendulum(t, y):
+    """A stiff, damped Duffing oscillator driven at its step's time: real and complex Newton matrices change."""
+    return [y[1], -4.0e6 * y[0] - 2.0e2 * y[1] - 1.0e9 * y[0] ** 3 + 1.0e3 * np.sin(300.0 * t)]
+
+
+def _stiff_pendulum_jacobian(t, y):
+    return [[0.0, 1.0], [-4.0e6 - 3.0e9 * y[0] ** 2, -2.0e2]]
+
+
+@pytest.mark.parametrize("jacobian", [None, _stiff_pendulum_jacobian])
+def test_radau_on_direct_lapack_is_bitwise_scipys(jacobian):
+    """The reference's Radau factors with LAPACK directly: the same steps, the same bits, the same LU count."""
+    runs = [
+        solve_ivp(_stiff_pendulum, (0.0, 0.05), [1e-3, 0.0], method=method, rtol=1e-6, atol=1e-10, jac=jacobian)
+        for method in ("Radau", _radau_with_direct_lapack())
+    ]
+    scipys, direct = runs
+    assert scipys.t.size > 100
+    assert np.array_equal(scipys.t, direct.t) and np.array_equal(scipys.y, direct.y)
+    assert (scipys.nfev, scipys.njev, scipys.nlu) == (direct.nfev, direct.njev, direct.nlu)
+
+
+def _turns_nan(t, y):
+    return [y[1], np.nan if t > 1e-3 else -y[0]]
+
+
+def _nan_jacobian(t, y):
+    return [[0.0, 1.0], [np.nan if t > 1e-3 else -1.0, 0.0]]
+
+
+def test_radau_on_direct_lapack_meets_a_non_finite_state_as_scipy_does():
+    """A right-hand side that turns NaN ends the run where scipy's does (``integrate_radau`` names the phase and
+    the likely cause); a NaN Newton matrix raises scipy's ``ValueError`` (which it turns into a SimulationError)."""
+    ends = [solve_ivp(_turns_nan, (0.0, 1.0), [1.0, 0.0], method=m) for m in ("Radau", _radau_with_direct_lapack())]
+    scipys, direct = ((end.status, end.message, end.t[-1]) for end in ends)
+    assert scipys == direct and scipys[0] == -1 and scipys[2] == pytest.approx(1e-3, abs=1e-6)
+    for method in ("Radau", _radau_with_direct_lapack()):
+        with pytest.raises(ValueError, match="infs or NaNs"):
+            solve_ivp(lambda t, y: [y[1], -y[0]], (0.0, 1.0), [1.0, 0.0], method=method, jac=_nan_jacobian)
 
 
 def _kelvin_voigt_runs(case_name):
