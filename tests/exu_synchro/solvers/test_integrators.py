@@ -187,20 +187,20 @@ def test_radau_resumes_a_re_entered_phase_past_the_crossing():
     assert t_resumed - early < 64 * np.spacing(root)
 
 
-def _stiff_pendulum(t, y):
+def _stiff_duffing(t, y):
     """A stiff, damped Duffing oscillator driven at its step's time: real and complex Newton matrices change."""
     return [y[1], -4.0e6 * y[0] - 2.0e2 * y[1] - 1.0e9 * y[0] ** 3 + 1.0e3 * np.sin(300.0 * t)]
 
 
-def _stiff_pendulum_jacobian(t, y):
+def _stiff_duffing_jacobian(t, y):
     return [[0.0, 1.0], [-4.0e6 - 3.0e9 * y[0] ** 2, -2.0e2]]
 
 
-@pytest.mark.parametrize("jacobian", [None, _stiff_pendulum_jacobian])
+@pytest.mark.parametrize("jacobian", [None, _stiff_duffing_jacobian])
 def test_radau_on_direct_lapack_is_bitwise_scipys(jacobian):
     """The reference's Radau factors with LAPACK directly: the same steps, the same bits, the same LU count."""
     runs = [
-        solve_ivp(_stiff_pendulum, (0.0, 0.05), [1e-3, 0.0], method=method, rtol=1e-6, atol=1e-10, jac=jacobian)
+        solve_ivp(_stiff_duffing, (0.0, 0.05), [1e-3, 0.0], method=method, rtol=1e-6, atol=1e-10, jac=jacobian)
         for method in ("Radau", _radau_with_direct_lapack())
     ]
     scipys, direct = runs
