@@ -3,10 +3,23 @@
 import statistics
 import time
 import warnings
+from pathlib import Path
 
 from exu_synchro import load_case, simulate
 from exu_synchro.simulation import exudyn_settings
 from exu_synchro.solvers.exudyn_adapter import ExudynSystem
+
+#: the shipped case files
+CASES = Path(__file__).resolve().parents[1] / "cases"
+
+
+def shipped_cases(parser, pattern: str) -> list[Path]:
+    """The shipped case files matching the glob ``pattern``; none is the parser's error (a typo would otherwise
+    print an empty table and its targets as met)."""
+    paths = sorted(CASES.glob(pattern))
+    if not paths:
+        parser.error(f"--cases {pattern!r}: no case in {CASES.name}/ matches (the glob names files: '*.toml')")
+    return paths
 
 
 def _elapsed(function, clock):

@@ -53,10 +53,9 @@ import dataclasses
 import math
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
-from _timing import bare_run, best_of
+from _timing import CASES, bare_run, best_of, shipped_cases
 from scipy.integrate import solve_ivp
 from threadpoolctl import threadpool_limits
 
@@ -69,7 +68,6 @@ from exu_synchro.physics.gearbox import Gearbox
 from exu_synchro.simulation import GEARSHIFT_REFERENCE_TOLERANCES, integrator_options, reference_tolerances
 from exu_synchro.solvers import integrate
 
-CASES = Path(__file__).resolve().parents[1] / "cases"
 HANDMADE_CASE = CASES / "robotized_2to3_cycloidal.toml"
 #: the reference's largest step and output interval [s]
 STEPPING = {"max_step": 1e-3, "sample": 1e-4}
@@ -268,7 +266,7 @@ def main():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         handmade_case = load_case(HANDMADE_CASE)
-        cases = [load_case(path) for path in sorted(CASES.glob(arguments.cases))]
+        cases = [load_case(path) for path in shipped_cases(parser, arguments.cases)]
     # the hand-made model at the reference's tolerances: the two integrate the same equations with one method
     tolerances = GEARSHIFT_REFERENCE_TOLERANCES if arguments.tight else reference_tolerances(handmade_case)
     reference_options = dict(GEARSHIFT_REFERENCE_TOLERANCES) if arguments.tight else {}

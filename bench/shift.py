@@ -32,14 +32,12 @@ a 2-core machine; the library cannot change that after numpy is loaded.)
 
 import argparse
 import time
-from pathlib import Path
 
 # the script's own folder is on sys.path when it runs as `python bench/NAME.py`
-from _timing import print_table, time_paths
+from _timing import CASES, print_table, shipped_cases, time_paths
 
 from exu_synchro.models.gearshift import build_gearshift_model
 
-CASES = Path(__file__).resolve().parents[1] / "cases"
 CASE = CASES / "robotized_2to3_cycloidal.toml"
 LABELS = {
     "bare": "bare Exudyn (no Python callbacks)",
@@ -61,7 +59,7 @@ def main():
     arguments = parser.parse_args()
     pattern = arguments.cases or ("robotized_*.toml" if arguments.all else None)
     overrides = {"pin.foundation": arguments.foundation} if arguments.foundation else None
-    for path in sorted(CASES.glob(pattern)) if pattern else [CASE]:
+    for path in shipped_cases(parser, pattern) if pattern else [CASE]:
         report(path, arguments.repeat, time.process_time if arguments.cpu else time.perf_counter, overrides)
 
 

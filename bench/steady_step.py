@@ -25,15 +25,12 @@ at the ring contact, where the pin rings, and moves by 2 % between 0.05 and
 import argparse
 import time
 import warnings
-from pathlib import Path
 
 # the script's own folder is on sys.path when it runs as `python bench/NAME.py`
-from _timing import best_of
+from _timing import best_of, shipped_cases
 
 from exu_synchro import load_case, simulate
 from exu_synchro.simulation import STUDY_KEY_RESULTS, STUDY_STEADY_STEP_MS, with_coarse_steady_step
-
-CASES = Path(__file__).resolve().parents[1] / "cases"
 
 
 def largest_change(shipped: dict, other: dict) -> tuple[str, float]:
@@ -53,6 +50,7 @@ def main():
     parser.add_argument("--cpu", action="store_true", help="time this process's CPU, not the wall (shared machine)")
     arguments = parser.parse_args()
     clock = time.process_time if arguments.cpu else time.perf_counter
+    paths = shipped_cases(parser, arguments.cases)
     print(
         f"steady step {arguments.steady:g} ms; times are {'CPU' if arguments.cpu else 'wall'} seconds, best of "
         f"{arguments.repeat}"
@@ -61,7 +59,7 @@ def main():
         f"{'case':<36}{'steps':>12}{'shipped s':>11}{'coarse s':>10}{'speed-up':>10}"
         f"{'largest change':>38}{'ring force':>12}{'energy balance':>22}"
     )
-    for path in sorted(CASES.glob(arguments.cases)):
+    for path in paths:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             case = load_case(path)
