@@ -110,18 +110,24 @@ class GuideContacts:
         coordinates; ``t`` then has one entry per state).
         """
         s, s_dot = self.centre(t, q, v)
-        if not isinstance(s, float):
-            # one guide position per state of a stack
-            s, s_dot = np.asarray(s)[..., None], np.asarray(s_dot)[..., None]
-        return np.asarray(q)[..., self._index] - s, np.asarray(v)[..., self._index] - s_dot
+        q, v = np.asarray(q), np.asarray(v)
+        if q.ndim == 1:
+            # one state (RADAU5's right-hand side, thousands of times a run): plain indexing is the cheap one
+            return q[self._index] - s, v[self._index] - s_dot
+        # one guide position per state of a stack
+        s, s_dot = np.asarray(s)[..., None], np.asarray(s_dot)[..., None]
+        return q[..., self._index] - s, v[..., self._index] - s_dot
 
     def _linear_contact(self, gap, rate):
-        """Which contacts touch, and their forces, on the linear flanks."""
+        """Which contacts touch, and their forces, on the linear flanks.
+
+        The penetration past a flank is the gap less its value clipped to the clearance ``[-c/2, c/2]``: ``r - c/2``
+        or ``r + c/2`` to the bit, and exactly zero (``x - y = 0`` only if ``x = y``) where no flank is touched.
+        """
         half = 0.5 * self.backlash
-        upper = gap > half
-        touching = upper | (gap < -half)
-        force = -(self._k * (gap - np.where(upper, half, -half)) + self._d * rate) * touching
-        return touching, force
+        penetration = gap - np.minimum(np.maximum(gap, -half), half)
+        touching = penetration != 0.0
+        return touching, -(self._k * penetration + self._d * rate) * touching
 
     def _force(self, t, q, v):
         """The forces ``Q_i`` (the part every evaluation needs)."""
