@@ -96,9 +96,12 @@ class CompiledForce:
 
     def forces(self, q, v) -> np.ndarray:
         """Forces on the coordinates from full state vectors ``q``, ``v`` (or (n, N) stacks, columns = samples)."""
-        return np.array(
-            np.broadcast_arrays(*self.law(np.asarray(q)[self._index], np.asarray(v)[self._index])), dtype=float
-        )
+        q, v = np.asarray(q), np.asarray(v)
+        forces = self.law(q[self._index], v[self._index])
+        if q.ndim == 1:
+            # one state: the law's forces are numbers (RADAU5's right-hand side: broadcasting them costs 5 us a call)
+            return np.array(forces, dtype=float)
+        return np.array(np.broadcast_arrays(*forces), dtype=float)
 
     def add_force(self, q, v, total: np.ndarray) -> np.ndarray:
         """Add the generalized forces to ``total`` (length n) and return it."""
