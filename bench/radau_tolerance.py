@@ -18,7 +18,15 @@ and names the loosest factor accurate on every case, with and without the
 margin, and the factor the case's default tolerances use
 (``exu_synchro.simulation.reference_tolerances``).
 
+``--velocity-factors`` studies the velocity tolerance on its own (it sets
+the step in the strikes, where the pin's unresolved modes ring): each case at
+its default rtol and position atol, the velocity atol the tight set's (1e-6
+m/s) times each factor, judged by the same criteria against the same tight
+run. ``--tight-factor 1`` compares with the tight set itself (the detailed
+case: its run at 0.1 takes over 9 minutes).
+
     OPENBLAS_NUM_THREADS=1 python bench/radau_tolerance.py [--cases NAME ...] [--factors F ...]
+        [--velocity-factors F ...] [--tight-factor F]
 """
 
 import argparse
@@ -53,9 +61,13 @@ class Run(NamedTuple):
     metrics: dict
 
 
-def run(case, factor: float) -> Run:
-    """RADAU5 on ``case`` at the tight gearshift tolerances times ``factor``."""
-    options = {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
+def scaled(factor: float) -> dict:
+    """The tight gearshift tolerances times ``factor``."""
+    return {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
+
+
+def run(case, options: dict) -> Run:
+    """RADAU5 on ``case`` at the tolerances ``options`` (rtol, atol, velocity_atol)."""
     start = time.perf_counter()
     result = simulate(case, "radau", **options)
     wall = time.perf_counter() - start
@@ -97,51 +109,91 @@ def loosest_factor(verdicts: dict) -> float | None:
     return loosest
 
 
+def verdicts(candidate: Run, tight: Run) -> tuple[bool, bool, str]:
+    """Whether ``candidate`` is accurate, whether with the tenfold margin, and its table columns."""
+    time_error, force_error, worst, worst_error = deviations(candidate, tight)
+    closed = candidate.halvings == 0
+    accurate = time_error <= TIME_TOLERANCE and force_error <= FORCE_TOLERANCE and closed
+    margin = time_error <= TIME_TOLERANCE / MARGIN and force_error <= FORCE_TOLERANCE / MARGIN and closed
+    columns = (
+        f"{candidate.wall:9.2f}{candidate.steps:8d}{candidate.halvings:9d}{candidate.energy_balance_error:10.1e}"
+        f"{time_error:10.1e}{force_error:12.1e}  {'yes' if accurate else 'NO':<8}  {'yes' if margin else 'NO':<6}  "
+        f"{worst} {worst_error:.1e}"
+    )
+    return accurate, margin, columns
+
+
+def study(cases: dict, tight_factor: float, candidates) -> dict:
+    """Run every case (name -> case) tight and at each candidate; ``candidates(case)`` gives ``{label: options}``.
+
+    Prints one row per run; returns ``{label: (accurate on every case, with the margin on every case)}``.
+    """
+    everywhere = {}
+    for name, case in cases.items():
+        tight_options = scaled(tight_factor)
+        tight = run(case, tight_options)
+        print(
+            f"{name:<34}{tight_options['rtol']:7.0e}{tight_options['velocity_atol']:8.0e}{tight.wall:9.2f}"
+            f"{tight.steps:8d}{tight.halvings:9d}{tight.energy_balance_error:10.1e}  (compared with)"
+        )
+        for label, options in candidates(case).items():
+            accurate, margin, columns = verdicts(run(case, options), tight)
+            print(f"{'':<34}{options['rtol']:7.0e}{options['velocity_atol']:8.0e}{columns}")
+            both = everywhere.get(label, (True, True))
+            everywhere[label] = (both[0] and accurate, both[1] and margin)
+    return everywhere
+
+
+def print_loosest(everywhere: dict, describe):
+    """The loosest candidate accurate on every case (as every tighter one), with and without the margin."""
+    for label, column in (("accurate", 0), ("accurate with a tenfold margin", 1)):
+        loosest = loosest_factor({factor: verdict[column] for factor, verdict in everywhere.items()})
+        print(f"loosest {label} on every case: " + (describe(loosest) if loosest else "none of the factors"))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", nargs="+", default=DEFAULT_CASES)
     parser.add_argument("--factors", nargs="+", type=float, default=(10.0, 100.0, 1000.0))
+    parser.add_argument(
+        "--velocity-factors",
+        nargs="+",
+        type=float,
+        help="study the velocity tolerance instead: each case at its default rtol and position atol, the velocity "
+        "atol the tight set's times each factor",
+    )
+    parser.add_argument(
+        "--tight-factor",
+        type=float,
+        default=TIGHT_FACTOR,
+        help=f"the run compared with: the tight set times this (default {TIGHT_FACTOR:g}; 1 for the detailed case, "
+        "whose run at 0.1 takes over 9 minutes)",
+    )
     arguments = parser.parse_args()
-    accurate_everywhere = dict.fromkeys(arguments.factors, True)
-    with_margin_everywhere = dict.fromkeys(arguments.factors, True)
-    rtol = GEARSHIFT_REFERENCE_TOLERANCES["rtol"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cases = {name: load_case(CASES / f"{name}.toml") for name in arguments.cases}
+    rtol, velocity_atol = GEARSHIFT_REFERENCE_TOLERANCES["rtol"], GEARSHIFT_REFERENCE_TOLERANCES["velocity_atol"]
     print(
-        f"{'case':<34}{'rtol':>7}{'wall s':>9}{'steps':>8}{'halvings':>9}{'energy':>10}{'times':>10}"
+        f"{'case':<34}{'rtol':>7}{'v atol':>8}{'wall s':>9}{'steps':>8}{'halvings':>9}{'energy':>10}{'times':>10}"
         f"{'peak force':>12}  accurate  margin  worst other summary value"
     )
-    default_factors = set()
-    for name in arguments.cases:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            case = load_case(CASES / f"{name}.toml")
-        default_factors.add(reference_tolerances(case)["rtol"] / rtol)
-        tight = run(case, TIGHT_FACTOR)
-        print(
-            f"{name:<34}{rtol * TIGHT_FACTOR:7.0e}{tight.wall:9.2f}{tight.steps:8d}{tight.halvings:9d}"
-            f"{tight.energy_balance_error:10.1e}  (tight)"
-        )
-        for factor in arguments.factors:
-            candidate = run(case, factor)
-            time_error, force_error, worst, worst_error = deviations(candidate, tight)
-            closed = candidate.halvings == 0
-            accurate = time_error <= TIME_TOLERANCE and force_error <= FORCE_TOLERANCE and closed
-            margin = time_error <= TIME_TOLERANCE / MARGIN and force_error <= FORCE_TOLERANCE / MARGIN and closed
-            accurate_everywhere[factor] &= accurate
-            with_margin_everywhere[factor] &= margin
-            print(
-                f"{'':<34}{rtol * factor:7.0e}{candidate.wall:9.2f}{candidate.steps:8d}{candidate.halvings:9d}"
-                f"{candidate.energy_balance_error:10.1e}{time_error:10.1e}{force_error:12.1e}"
-                f"  {'yes' if accurate else 'NO':<8}  {'yes' if margin else 'NO':<6}  {worst} {worst_error:.1e}"
-            )
-    for label, verdicts in (
-        ("accurate", accurate_everywhere),
-        ("accurate with a tenfold margin", with_margin_everywhere),
-    ):
-        loosest = loosest_factor(verdicts)
-        print(
-            f"loosest {label} on every case: "
-            + (f"rtol {rtol * loosest:.0e} (factor {loosest:g})" if loosest else "none of the factors")
-        )
+    if arguments.velocity_factors:
+
+        def candidates(case):
+            defaults = reference_tolerances(case)
+            return {
+                factor: {**defaults, "velocity_atol": velocity_atol * factor} for factor in arguments.velocity_factors
+            }
+
+        everywhere = study(cases, arguments.tight_factor, candidates)
+        print_loosest(everywhere, lambda factor: f"velocity atol {velocity_atol * factor:.0e} m/s (factor {factor:g})")
+        return
+    everywhere = study(
+        cases, arguments.tight_factor, lambda case: {factor: scaled(factor) for factor in arguments.factors}
+    )
+    print_loosest(everywhere, lambda factor: f"rtol {rtol * factor:.0e} (factor {factor:g})")
+    default_factors = {reference_tolerances(case)["rtol"] / rtol for case in cases.values()}
     print("the cases' default tolerances use factor " + ", ".join(f"{factor:g}" for factor in sorted(default_factors)))
 
 

@@ -139,18 +139,32 @@ GEARSHIFT_REFERENCE_TOLERANCES = {"rtol": 1e-5, "atol": 1e-9, "velocity_atol": 1
 #: (simple: rtol 1e-3; the study found 1e-2 and 1e-1 accurate too, at position tolerances as large as the
 #: deflection itself; detailed: rtol 1e-4, measured against rtol 1e-5: 1e-3 deviates by 0.26 %)
 MEASURED_LOOSENING = {"simple": 1e2, "detailed": 1e1}
+#: RADAU5's velocity atol [m/s] on a gearshift with impulsive teeth, both fidelities: the loosest decade at which
+#: the velocity study (``bench/radau_tolerance.py --velocity-factors``, docs/gearshift.md) found every shipped
+#: shift accurate with a tenfold margin at its rtol and position atol (times within 1.7e-4, peak pin force 3.0e-4;
+#: 2.5-2.9x fewer steps than at the scaled 1e-4, 5.6x on the detailed shift against its 1e-5; at 1e-1 the 2->3
+#: shift's times deviate by 1.8e-3, outside the margin). It sets the step after a strike, where the pin's
+#: unresolved modes ring: their velocities need not be tracked, their displacements keep the position atol.
+MEASURED_VELOCITY_ATOL = 1e-2
 
 
-def reference_tolerances(case) -> dict:
+def reference_tolerances(case, measured_velocity_atol: bool = True) -> dict:
     """RADAU5's default tolerances for a gearshift ``case``.
 
-    :data:`GEARSHIFT_REFERENCE_TOLERANCES` times the :data:`MEASURED_LOOSENING` of the case's synchronizer
-    fidelity where the study measured it: with impulsive dog teeth. Compliant (Kelvin-Voigt) teeth were not
-    studied and keep the tight tolerances.
+    With impulsive dog teeth, where the studies measured them: :data:`GEARSHIFT_REFERENCE_TOLERANCES` times the
+    :data:`MEASURED_LOOSENING` of the case's synchronizer fidelity, the velocity atol
+    :data:`MEASURED_VELOCITY_ATOL`. ``measured_velocity_atol=False`` scales the velocity atol with the rest, for
+    a run the velocity study did not cover: a disengaging stroke, whose unloaded pin strikes its flanks for
+    ~11 us (measured on the 2->3 changes: its peak pin force moves by 0.4-0.9 % from 1e-4 to 1e-2 m/s, by
+    0.2-0.4 % from 1e-4 to 1e-5). Compliant (Kelvin-Voigt) teeth were not studied and keep the tight tolerances.
     """
-    measured = case.dog_teeth.contact == "impulse"
-    factor = MEASURED_LOOSENING[case.synchronizer.fidelity] if measured else 1.0
-    return {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
+    if case.dog_teeth.contact != "impulse":
+        return dict(GEARSHIFT_REFERENCE_TOLERANCES)
+    factor = MEASURED_LOOSENING[case.synchronizer.fidelity]
+    tolerances = {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
+    if measured_velocity_atol:
+        tolerances["velocity_atol"] = MEASURED_VELOCITY_ATOL
+    return tolerances
 
 
 def integrator_settings(integrator: str, options: dict) -> dict:

@@ -178,30 +178,30 @@ def unrankable(metrics: dict[str, dict[str, object]]) -> str | None:
 
 #: Integrator spread of each verdict metric on gearshift cases: the largest relative difference between
 #: Exudyn's generalized-alpha and RADAU5 over the five shipped 2->3 motion-law cases, rounded up to two
-#: digits (measured 2026-12-24 by ``bench/integrator_spread.py``, after RADAU5's default rtol went from 1e-5
-#: to 1e-3: the wear spreads fell up to 19-fold, the impact speed and cam torque ones grew to 9e-5 and 4e-5;
-#: a slow test measures it again and fails
-#: when the table is below the measurement or more than twice above it). A comparison of gearshift cases
+#: digits (measured 2026-12-24 by ``bench/integrator_spread.py``, after RADAU5's default velocity atol went
+#: from 1e-4 to 1e-2 m/s: the time, speed and force spreads grew from 3.6-8.6e-5 to 5.6-11e-5, the wear ones
+#: stayed within 1.9e-4; a slow test measures it again and fails when the table is below the measurement or
+#: more than twice above it). A comparison of gearshift cases
 #: widens each metric's tie tolerance to at least this spread, so a difference the two integrators do not
 #: agree on (the pin force at ring contact: 6.6 %) is not ranked.
 MEASURED_INTEGRATOR_SPREAD = {
-    "shift_time": 5e-05,  # measured 4.9e-05
-    "synchronization_time": 5.7e-05,  # measured 5.69e-05
+    "shift_time": 8e-05,  # measured 7.92e-05
+    "synchronization_time": 9.3e-05,  # measured 9.2e-05
     "groove_velocity_step": 0,  # measured 0
     "peak_groove_speed": 1.2e-06,  # measured 1.15e-06
-    "max_impact_speed": 8.7e-05,  # measured 8.63e-05
-    "peak_pin_force": 3.7e-05,  # measured 3.62e-05
-    "pin_force_at_ring_contact": 0.067,  # measured 0.0661
-    "peak_shift_force": 8.1e-05,  # measured 8.04e-05
-    "peak_cam_torque": 3.7e-05,  # measured 3.62e-05
-    "friction_work": 3.8e-06,  # measured 3.77e-06
-    "wear_pin_peak": 0.00015,  # measured 0.000147
-    "wear_pin_mean": 0.00013,  # measured 0.00012
-    "pin_uniformity_index": 9e-05,  # measured 8.99e-05
-    "wear_groove_peak": 6.9e-05,  # measured 6.83e-05
-    "wear_groove_mean": 0.00016,  # measured 0.000151
-    "groove_uniformity_index": 0.00019,  # measured 0.000185
-    "wear_total": 0.00013,  # measured 0.00012
+    "max_impact_speed": 9.9e-05,  # measured 9.9e-05
+    "peak_pin_force": 7.9e-05,  # measured 7.83e-05
+    "pin_force_at_ring_contact": 0.067,  # measured 0.0662
+    "peak_shift_force": 0.00011,  # measured 0.000107
+    "peak_cam_torque": 5.6e-05,  # measured 5.57e-05
+    "friction_work": 4e-06,  # measured 3.91e-06
+    "wear_pin_peak": 0.00013,  # measured 0.000127
+    "wear_pin_mean": 0.00014,  # measured 0.000135
+    "pin_uniformity_index": 8.1e-05,  # measured 8.04e-05
+    "wear_groove_peak": 9.2e-05,  # measured 9.14e-05
+    "wear_groove_mean": 0.00015,  # measured 0.000147
+    "groove_uniformity_index": 0.00018,  # measured 0.000177
+    "wear_total": 0.00014,  # measured 0.000135
 }
 
 

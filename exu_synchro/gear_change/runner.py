@@ -39,7 +39,7 @@ from ..physics.clutch import ClutchRamp
 from ..physics.gearbox import Gearbox
 from ..results import RESULTS
 from ..results.energy import energy_residual
-from ..simulation import MAX_STEP_HALVINGS, integrator_options, refined_options
+from ..simulation import MAX_STEP_HALVINGS, integrator_options, reference_tolerances, refined_options
 from ..solvers import SimulationError, integrate
 from .result import ChangeRun, GearChangeResult, Stroke
 
@@ -148,8 +148,10 @@ def _disengage(case, index: int, integrator: str, options: dict, halvings: int):
     out_model = build_disengagement_model(out_case, stage)
     if integrator == "radau":
         # the unloaded pin strikes its flanks for ~11 us, far below RADAU5's output interval (0.1 ms): every
-        # accepted step is kept, or the peak pin force misses the strikes (measured: 223 N against 272.5 N)
-        options = {"record_steps": True, **options}
+        # accepted step is kept, or the peak pin force misses the strikes (measured: 223 N against 272.5 N), and
+        # the pin's velocities are tracked at the tolerance scaled with the rest (reference_tolerances)
+        defaults = reference_tolerances(out_case, measured_velocity_atol=False)
+        options = {"record_steps": True, "velocity_atol": defaults["velocity_atol"], **options}
     label = f"{old}->{new} out of gear {old}:"
     out_history = _integrate(out_model, out_case, integrator, options, disengagement_steps(case), halvings, label)
     names = [groove.name for groove in case.drum.grooves]

@@ -71,6 +71,13 @@ Newton refreshed with the laws' analytic Jacobian instead of their forward diffe
 these): the times moved by at most 2.5e-10 relative, the peak shift force by 1.4e-8, the 42 ns of
 phase 3b by 1.1e-6 of itself (0.05 ps), the energy balance residuals by up to 6.8e-6 of themselves;
 step counts stayed; the other entries agreed to 1e-9.
+The 13 RADAU5 gearshift entries were re-taken on 2026-12-24 (fifteenth session) when the reference's
+default velocity atol became the loosest decade the velocity study measured accurate with a tenfold
+margin (simulation.MEASURED_VELOCITY_ATOL: 1e-2 m/s, from 1e-4 simple and 1e-5 detailed): shift and
+synchronization times moved by at most 1.7e-4 relative, peak pin forces by 3.0e-4, node peak loads by
+4.8e-4 of the largest (the unloaded tail nodes' 0.01-0.1 N against 270 N), the pin wear profile by
+1.6e-5 of its maximum, energy balance residuals by up to 31 % of themselves (all below 9e-4 as before);
+strike counts stayed; the steps fell from 1638-4970 to 547-1749; every other entry agreed to 1e-9.
 The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
