@@ -78,11 +78,13 @@ def test_the_compiled_hertz_line_flanks_meet_radau(name):
     5.5e-5 and 2.0e-5; with the motor-driven cam, whose groove the connectors tie to the cam angle: 6e-5 and
     3.1e-5), the same phases and strikes, both balances closed. The harmonic groove's strikes need
     the tighter Newton tolerance of ``exudyn_settings`` (at the other gearshifts' 1e-6: peak pin force 1251 N
-    against 1057 N).
+    against 1057 N). A comparison at 1e-4 takes the reference at the velocity atol 1e-4 m/s: at its default
+    1e-2 m/s it is itself 4.9e-5 off a tight run (rtol 1e-5) on the motor shift's time, where the fast path is
+    5.6e-5 off (measured 2026-12-24; at 1e-4 m/s the reference is within 3e-6 of the tight run).
     """
     case = data(name)
     case["pin"]["foundation"] = "hertz_line"
-    fast, reference = run(case), run(case, "radau")
+    fast, reference = run(case), run(case, "radau", velocity_atol=1e-4)
     assert fast.history.stats.force_calls == 0  # no Python force in any phase
     assert [p.name for p in fast.phases] == [p.name for p in reference.phases]
     assert len(fast.metrics["impacts"]) == len(reference.metrics["impacts"])
