@@ -21,8 +21,8 @@ III  the sleeve moves on until it reaches the dog teeth' tip plane (the hand-mad
 
 It uses the reference's tolerances (``reference_tolerances`` of the case:
 since 2026-12-24 rtol 1e-3, atol 1e-7 m on positions and 1e-2 m/s on velocities,
-1e-4 m/s before the velocity study of the fifteenth session; ``--tight`` puts it and the reference at the former rtol 1e-5, 1e-9 and 1e-6;
-at most 1 ms steps) and samples every 0.1 ms, as the
+1e-4 m/s before the velocity study of the fifteenth session; ``--tight`` puts
+it and the reference at the former rtol 1e-5, 1e-9 and 1e-6; at most 1 ms steps) and samples every 0.1 ms, as the
 reference does. Its phase times are printed next to the reference's as a
 check that it is the same problem.
 
