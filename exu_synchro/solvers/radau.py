@@ -218,6 +218,9 @@ def _radau_with_direct_lapack():
     ``ValueError`` so that a non-finite state stops the run as before. The
     results are bitwise those of scipy's Radau (the same LAPACK calls on the
     same arrays), which ``tests/exu_synchro/solvers/test_integrators.py`` checks.
+    It replaces the solver's ``lu`` and ``solve_lu`` attributes, which scipy's
+    Radau has called for every factorization and solve since scipy 1.0; that
+    test would catch a release that stopped doing so.
     """
     from scipy.integrate import Radau  # see integrate_radau
     from scipy.linalg import lapack
