@@ -240,8 +240,8 @@ def _radau_with_direct_lapack():
             def lu(matrix):
                 self.nlu += 1
                 finite(matrix)
-                # a singular matrix (LAPACK's info > 0, on which scipy only warns) solves to inf: the next
-                # right-hand side to solve for is then not finite, and the run stops there as with scipy's
+                # a singular matrix (LAPACK's info > 0, on which scipy only warns) solves to inf: Newton does not
+                # converge and Radau shrinks the step, as with scipy's (its solve checks the factors: finite)
                 factors, pivots, _ = factor[matrix.dtype](matrix, overwrite_a=True)
                 return factors, pivots
 
