@@ -259,3 +259,27 @@ def test_a_state_that_is_not_finite_fails_the_exudyn_run_at_its_own_time(monkeyp
     assert failure.value.phase == "push"
     assert failure.value.time == pytest.approx(0.01 + step, abs=0.5 * step)
     assert failure.value.history.time[-1] == pytest.approx(0.01, abs=0.5 * step)
+
+
+def test_the_reference_tolerances_are_the_studies_and_a_caller_overrides_them(case_data):
+    """RADAU5 on a gearshift with impulsive teeth: rtol and position atol by the rtol study (per fidelity), the
+    velocity atol by the velocity study; unscaled for a run the velocity study did not cover; the tight set for
+    compliant teeth, which neither study covered; an option passed to ``simulate`` wins."""
+    tight = simulation_module.GEARSHIFT_REFERENCE_TOLERANCES
+    velocity = simulation_module.MEASURED_VELOCITY_ATOL
+    simple = _case(case_data("robotized_2to3_cycloidal"))
+    assert simulation_module.reference_tolerances(simple) == pytest.approx(
+        {"rtol": 100 * tight["rtol"], "atol": 100 * tight["atol"], "velocity_atol": velocity}
+    )
+    assert simulation_module.reference_tolerances(simple, measured_velocity_atol=False)[
+        "velocity_atol"
+    ] == pytest.approx(100 * tight["velocity_atol"])
+    detailed = _case(case_data("robotized_2to3_cycloidal_detailed"))
+    assert simulation_module.reference_tolerances(detailed) == pytest.approx(
+        {"rtol": 10 * tight["rtol"], "atol": 10 * tight["atol"], "velocity_atol": velocity}
+    )
+    compliant = case_data("robotized_2to3_cycloidal")
+    compliant["dog_teeth"]["contact"] = "kelvin_voigt"
+    assert simulation_module.reference_tolerances(_case(compliant)) == tight
+    options = simulation_module.integrator_options(simple, "radau", velocity_atol=1e-5)
+    assert options["velocity_atol"] == 1e-5 and options["rtol"] == pytest.approx(100 * tight["rtol"])

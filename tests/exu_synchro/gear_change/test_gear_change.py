@@ -9,12 +9,12 @@ import pytest
 
 from exu_synchro.cases import load_case
 from exu_synchro.cli import main
-from exu_synchro.gear_change import run_gear_change
+from exu_synchro.gear_change import run_gear_change, runner
 from exu_synchro.gear_change.result import TORQUE_GAP_PARTS
 from exu_synchro.gear_change.runner import disengagement_stage, handed_over_steps
 from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts
 from exu_synchro.physics import back_taper
-from exu_synchro.simulation import simulate
+from exu_synchro.simulation import reference_tolerances, simulate
 from exu_synchro.solvers import SimulationError
 
 CASES = Path(__file__).resolve().parents[3] / "cases"
@@ -149,6 +149,33 @@ def test_a_downshift_turns_the_cam_backwards_and_closes_its_energy_balance():
     assert change.out.drum_stroke.start > change.into.drum_stroke.start  # the cam turns backwards
     assert np.isclose(change.out.sleeve_position()[0], -9e-3) and change.into.sleeve_position()[-1] > 6e-3
     assert change.energy_balance_error < 1e-3
+
+
+class _Integrated(Exception):
+    """Raised by the stand-in integrator once it has the options (the run itself is not the point)."""
+
+
+@pytest.mark.parametrize("velocity_atol", [None, 3e-5])
+def test_radau5_steps_the_disengaging_stroke_at_the_scaled_velocity_atol(monkeypatch, velocity_atol):
+    """The velocity study covered the engaging strokes only: the disengaging one, whose unloaded pin strikes
+    its flanks for ~11 us, keeps the velocity atol scaled with rtol, and keeps every accepted step; a caller's
+    velocity atol still wins."""
+    seen = {}
+
+    def integrate(model, integrator, **options):
+        seen.update(options)
+        raise _Integrated
+
+    monkeypatch.setattr(runner, "integrate", integrate)
+    case = load_case(UPSHIFT)
+    options = {} if velocity_atol is None else {"velocity_atol": velocity_atol}
+    with pytest.raises(_Integrated):
+        runner._disengage(case, 0, "radau", options, 0)
+    stroke = case.stroke_case(0, case.drum.drum.strokes(*case.changes[0])[0])
+    scaled = reference_tolerances(stroke, measured_velocity_atol=False)["velocity_atol"]
+    assert seen["record_steps"] is True
+    assert seen["velocity_atol"] == (scaled if velocity_atol is None else velocity_atol)
+    assert scaled < reference_tolerances(stroke)["velocity_atol"]
 
 
 @pytest.mark.slow
