@@ -13,7 +13,7 @@ from exu_synchro.solvers.exudyn_adapter import ExudynSystem
 CASES = Path(__file__).resolve().parents[1] / "cases"
 
 
-def shipped_cases(parser, pattern: str) -> list[Path]:
+def cases_matching(parser, pattern: str) -> list[Path]:
     """The shipped case files matching the glob ``pattern``; none is the parser's error (a typo would otherwise
     print an empty table and its targets as met)."""
     paths = sorted(CASES.glob(pattern))

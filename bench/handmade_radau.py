@@ -55,7 +55,7 @@ import time
 import warnings
 
 import numpy as np
-from _timing import CASES, bare_run, best_of, shipped_cases
+from _timing import CASES, bare_run, best_of, cases_matching
 from scipy.integrate import solve_ivp
 from threadpoolctl import threadpool_limits
 
@@ -266,7 +266,7 @@ def main():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         handmade_case = load_case(HANDMADE_CASE)
-        cases = [load_case(path) for path in shipped_cases(parser, arguments.cases)]
+        cases = [load_case(path) for path in cases_matching(parser, arguments.cases)]
     # the hand-made model at the reference's tolerances: the two integrate the same equations with one method
     tolerances = GEARSHIFT_REFERENCE_TOLERANCES if arguments.tight else reference_tolerances(handmade_case)
     reference_options = dict(GEARSHIFT_REFERENCE_TOLERANCES) if arguments.tight else {}

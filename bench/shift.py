@@ -34,7 +34,7 @@ import argparse
 import time
 
 # the script's own folder is on sys.path when it runs as `python bench/NAME.py`
-from _timing import CASES, print_table, shipped_cases, time_paths
+from _timing import CASES, cases_matching, print_table, time_paths
 
 from exu_synchro.models.gearshift import build_gearshift_model
 
@@ -59,7 +59,7 @@ def main():
     arguments = parser.parse_args()
     pattern = arguments.cases or ("robotized_*.toml" if arguments.all else None)
     overrides = {"pin.foundation": arguments.foundation} if arguments.foundation else None
-    for path in shipped_cases(parser, pattern) if pattern else [CASE]:
+    for path in cases_matching(parser, pattern) if pattern else [CASE]:
         report(path, arguments.repeat, time.process_time if arguments.cpu else time.perf_counter, overrides)
 
 

@@ -27,7 +27,7 @@ import time
 import warnings
 
 # the script's own folder is on sys.path when it runs as `python bench/NAME.py`
-from _timing import best_of, shipped_cases
+from _timing import best_of, cases_matching
 
 from exu_synchro import load_case, simulate
 from exu_synchro.simulation import STUDY_KEY_RESULTS, STUDY_STEADY_STEP_MS, with_coarse_steady_step
@@ -50,7 +50,7 @@ def main():
     parser.add_argument("--cpu", action="store_true", help="time this process's CPU, not the wall (shared machine)")
     arguments = parser.parse_args()
     clock = time.process_time if arguments.cpu else time.perf_counter
-    paths = shipped_cases(parser, arguments.cases)
+    paths = cases_matching(parser, arguments.cases)
     print(
         f"steady step {arguments.steady:g} ms; times are {'CPU' if arguments.cpu else 'wall'} seconds, best of "
         f"{arguments.repeat}"
