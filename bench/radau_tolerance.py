@@ -23,10 +23,11 @@ the step in the strikes, where the pin's unresolved modes ring): each case at
 its default rtol and position atol, the velocity atol the tight set's (1e-6
 m/s) times each factor, judged by the same criteria against the same tight
 run. ``--tight-factor 1`` compares with the tight set itself (the detailed
-case: its run at 0.1 takes over 9 minutes).
+case: its run at 0.1 takes over 9 minutes). ``--compliant-teeth`` runs every
+case with compliant (Kelvin-Voigt) dog teeth instead of its impulsive ones.
 
     OPENBLAS_NUM_THREADS=1 python bench/radau_tolerance.py [--cases NAME ...] [--factors F ...]
-        [--velocity-factors F ...] [--tight-factor F]
+        [--velocity-factors F ...] [--tight-factor F] [--compliant-teeth]
 """
 
 import argparse
@@ -163,6 +164,11 @@ def main():
         "atol the tight set's times each factor",
     )
     parser.add_argument(
+        "--compliant-teeth",
+        action="store_true",
+        help="every case with compliant (Kelvin-Voigt) dog teeth instead of its impulsive ones",
+    )
+    parser.add_argument(
         "--tight-factor",
         type=float,
         default=TIGHT_FACTOR,
@@ -173,6 +179,8 @@ def main():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         cases = {name: load_case(CASES / f"{name}.toml") for name in arguments.cases}
+        if arguments.compliant_teeth:
+            cases = {name: case.updated({"dog_teeth.contact": "kelvin_voigt"}) for name, case in cases.items()}
     rtol, velocity_atol = GEARSHIFT_REFERENCE_TOLERANCES["rtol"], GEARSHIFT_REFERENCE_TOLERANCES["velocity_atol"]
     print(
         f"{'case':<34}{'rtol':>7}{'v atol':>8}{'wall s':>9}{'steps':>8}{'halvings':>9}{'energy':>10}{'times':>10}"

@@ -263,8 +263,9 @@ def test_a_state_that_is_not_finite_fails_the_exudyn_run_at_its_own_time(monkeyp
 
 def test_the_reference_tolerances_are_the_studies_and_a_caller_overrides_them(case_data):
     """RADAU5 on a gearshift with impulsive teeth: rtol and position atol by the rtol study (per fidelity), the
-    velocity atol by the velocity study; unscaled for a run the velocity study did not cover; the tight set for
-    compliant teeth, which neither study covered; an option passed to ``simulate`` wins."""
+    velocity atol by the velocity study; unscaled for a run the velocity study did not cover; compliant teeth by
+    their own study on the simple synchronizer, the tight set on the detailed one (not studied); an option passed
+    to ``simulate`` wins."""
     tight = simulation_module.GEARSHIFT_REFERENCE_TOLERANCES
     velocity = simulation_module.MEASURED_VELOCITY_ATOL
     simple = _case(case_data("robotized_2to3_cycloidal"))
@@ -278,8 +279,14 @@ def test_the_reference_tolerances_are_the_studies_and_a_caller_overrides_them(ca
     assert simulation_module.reference_tolerances(detailed) == pytest.approx(
         {"rtol": 10 * tight["rtol"], "atol": 10 * tight["atol"], "velocity_atol": velocity}
     )
+    factor, compliant_velocity = simulation_module.MEASURED_COMPLIANT_TOLERANCES["simple"]
     compliant = case_data("robotized_2to3_cycloidal")
     compliant["dog_teeth"]["contact"] = "kelvin_voigt"
-    assert simulation_module.reference_tolerances(_case(compliant)) == tight
+    assert simulation_module.reference_tolerances(_case(compliant)) == pytest.approx(
+        {"rtol": factor * tight["rtol"], "atol": factor * tight["atol"], "velocity_atol": compliant_velocity}
+    )
+    compliant_detailed = case_data("robotized_2to3_cycloidal_detailed")
+    compliant_detailed["dog_teeth"]["contact"] = "kelvin_voigt"
+    assert simulation_module.reference_tolerances(_case(compliant_detailed)) == tight
     options = simulation_module.integrator_options(simple, "radau", velocity_atol=1e-5)
     assert options["velocity_atol"] == 1e-5 and options["rtol"] == pytest.approx(100 * tight["rtol"])
