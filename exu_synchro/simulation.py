@@ -146,12 +146,12 @@ MEASURED_LOOSENING = {"simple": 1e2, "detailed": 1e1}
 #: shift's times deviate by 1.8e-3, outside the margin). It sets the step after a strike, where the pin's
 #: unresolved modes ring: their velocities need not be tracked, their displacements keep the position atol.
 MEASURED_VELOCITY_ATOL = 1e-2
-#: with compliant (Kelvin-Voigt) teeth, per synchronizer fidelity studied: the factor on the tight rtol and position
-#: atol, and the velocity atol [m/s], each the loosest decade that the studies (``bench/radau_tolerance.py
-#: --compliant-teeth``, docs/gearshift.md) found accurate with a tenfold margin on every shipped shift made compliant
-#: (simple: at factor 100 the 3->4 cycloidal shift's balance needs a refinement, and at factor 10 with 1e-2 m/s the
-#: 1->2 and 3->2 cycloidal ones do); the detailed synchronizer with compliant teeth was not studied
-MEASURED_COMPLIANT_TOLERANCES = {"simple": (1e1, 1e-3)}
+#: with compliant (Kelvin-Voigt) teeth: the factor on the whole tight set per synchronizer fidelity studied, the
+#: loosest decade the rtol study (``bench/radau_tolerance.py --compliant-teeth``, docs/gearshift.md) found accurate
+#: with a tenfold margin on every shipped shift made compliant (simple: at 100 the 3->4 cycloidal shift's balance
+#: needs a refinement). The velocity atol stays scaled: a looser one met the criteria at 1e-3 m/s, but with the
+#: 3->2 constant-speed balance at 9.0e-4 against the gate's 1e-3. The detailed synchronizer was not studied.
+MEASURED_COMPLIANT_LOOSENING = {"simple": 1e1}
 
 
 def reference_tolerances(case, measured_velocity_atol: bool = True) -> dict:
@@ -159,22 +159,21 @@ def reference_tolerances(case, measured_velocity_atol: bool = True) -> dict:
 
     Where the studies measured them: with impulsive dog teeth :data:`GEARSHIFT_REFERENCE_TOLERANCES` times the
     :data:`MEASURED_LOOSENING` of the case's synchronizer fidelity, the velocity atol
-    :data:`MEASURED_VELOCITY_ATOL`; with compliant (Kelvin-Voigt) teeth :data:`MEASURED_COMPLIANT_TOLERANCES`.
-    ``measured_velocity_atol=False`` scales the velocity atol with the rest, for a run the velocity study did not
-    cover: a disengaging stroke, whose unloaded pin strikes its flanks for ~11 us (measured on the 2->3 changes:
-    its peak pin force moves by 0.4-0.9 % from 1e-4 to 1e-2 m/s, by 0.2-0.4 % from 1e-4 to 1e-5). A combination no
-    study covered (compliant teeth on the detailed synchronizer) keeps the tight tolerances.
+    :data:`MEASURED_VELOCITY_ATOL`; with compliant (Kelvin-Voigt) teeth the tight set times
+    :data:`MEASURED_COMPLIANT_LOOSENING`. ``measured_velocity_atol=False`` scales the velocity atol with the rest,
+    for a run the velocity study did not cover: a disengaging stroke, whose unloaded pin strikes its flanks for
+    ~11 us (measured on the 2->3 changes: its peak pin force moves by 0.4-0.9 % from 1e-4 to 1e-2 m/s, by 0.2-0.4 %
+    from 1e-4 to 1e-5). A combination no study covered (compliant teeth on the detailed synchronizer) keeps the
+    tight tolerances.
     """
     fidelity = case.synchronizer.fidelity
-    if case.dog_teeth.contact == "impulse":
-        factor, velocity_atol = MEASURED_LOOSENING[fidelity], MEASURED_VELOCITY_ATOL
-    elif fidelity in MEASURED_COMPLIANT_TOLERANCES:
-        factor, velocity_atol = MEASURED_COMPLIANT_TOLERANCES[fidelity]
-    else:
-        return dict(GEARSHIFT_REFERENCE_TOLERANCES)
+    if case.dog_teeth.contact != "impulse":
+        factor = MEASURED_COMPLIANT_LOOSENING.get(fidelity, 1.0)
+        return {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
+    factor = MEASURED_LOOSENING[fidelity]
     tolerances = {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
     if measured_velocity_atol:
-        tolerances["velocity_atol"] = velocity_atol
+        tolerances["velocity_atol"] = MEASURED_VELOCITY_ATOL
     return tolerances
 
 

@@ -279,11 +279,12 @@ def test_the_reference_tolerances_are_the_studies_and_a_caller_overrides_them(ca
     assert simulation_module.reference_tolerances(detailed) == pytest.approx(
         {"rtol": 10 * tight["rtol"], "atol": 10 * tight["atol"], "velocity_atol": velocity}
     )
-    factor, compliant_velocity = simulation_module.MEASURED_COMPLIANT_TOLERANCES["simple"]
+    factor = simulation_module.MEASURED_COMPLIANT_LOOSENING["simple"]
     compliant = case_data("robotized_2to3_cycloidal")
     compliant["dog_teeth"]["contact"] = "kelvin_voigt"
+    assert factor > 1.0
     assert simulation_module.reference_tolerances(_case(compliant)) == pytest.approx(
-        {"rtol": factor * tight["rtol"], "atol": factor * tight["atol"], "velocity_atol": compliant_velocity}
+        {name: factor * value for name, value in tight.items()}
     )
     compliant_detailed = case_data("robotized_2to3_cycloidal_detailed")
     compliant_detailed["dog_teeth"]["contact"] = "kelvin_voigt"
