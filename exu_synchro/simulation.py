@@ -167,12 +167,10 @@ def reference_tolerances(case, measured_velocity_atol: bool = True) -> dict:
     tight tolerances.
     """
     fidelity = case.synchronizer.fidelity
-    if case.dog_teeth.contact != "impulse":
-        factor = MEASURED_COMPLIANT_LOOSENING.get(fidelity, 1.0)
-        return {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
-    factor = MEASURED_LOOSENING[fidelity]
+    impulsive = case.dog_teeth.contact == "impulse"
+    factor = MEASURED_LOOSENING[fidelity] if impulsive else MEASURED_COMPLIANT_LOOSENING.get(fidelity, 1.0)
     tolerances = {name: value * factor for name, value in GEARSHIFT_REFERENCE_TOLERANCES.items()}
-    if measured_velocity_atol:
+    if impulsive and measured_velocity_atol:
         tolerances["velocity_atol"] = MEASURED_VELOCITY_ATOL
     return tolerances
 
