@@ -33,13 +33,14 @@ case with compliant (Kelvin-Voigt) dog teeth instead of its impulsive ones.
 import argparse
 import time
 import warnings
-from pathlib import Path
 from typing import NamedTuple
+
+# the script's own folder is on sys.path when it runs as `python bench/NAME.py`
+from _timing import CASES
 
 from exu_synchro import load_case, simulate
 from exu_synchro.simulation import GEARSHIFT_REFERENCE_TOLERANCES, reference_tolerances
 
-CASES = Path(__file__).resolve().parents[1] / "cases"
 DEFAULT_CASES = ("robotized_2to3_cycloidal", "robotized_1to2_cycloidal", "robotized_3to4_cycloidal")
 TIGHT_FACTOR = 1e-1
 TIME_TOLERANCE, FORCE_TOLERANCE = 5e-3, 2e-2
@@ -130,8 +131,8 @@ def study(cases: dict, tight_factor: float, candidates) -> dict:
     Prints one row per run; returns ``{label: (accurate on every case, with the margin on every case)}``.
     """
     everywhere = {}
+    tight_options = scaled(tight_factor)
     for name, case in cases.items():
-        tight_options = scaled(tight_factor)
         tight = run(case, tight_options)
         print(
             f"{name:<34}{tight_options['rtol']:7.0e}{tight_options['velocity_atol']:8.0e}{tight.wall:9.2f}"
