@@ -90,6 +90,11 @@ class ContactDrivenSteps:
         self._touching = None
         self._phase_gaps = phase_gaps
 
+    @property
+    def active(self) -> bool:
+        """Whether the present phase takes the contact step (:meth:`judge` keeps every step of the others)."""
+        return self._active
+
     def _outlook(self, t, positions, velocities):
         """Contact states and the time until the first would change at the present rates (linear).
 

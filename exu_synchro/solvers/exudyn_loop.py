@@ -36,7 +36,8 @@ from .switching import (
 
 __all__ = ["integrate_exudyn", "MAX_STEP_HALVINGS", "FINITE_CHECK_STEPS"]
 
-#: the recorded states are checked for NaN and infinities every this many steps, and whenever a run of steps stops
+#: the newest recorded state is looked at for NaN and infinities every this many steps, and whenever a run of steps
+#: stops (the history looks at every state: :meth:`~exu_synchro.solvers.history.Recorder.verify_finite`)
 FINITE_CHECK_STEPS = 32
 
 
@@ -101,18 +102,20 @@ def integrate_exudyn(
         switches_here = 0
         events = model.phases[phase].events
         watch = _Watch(event_values(events, state), system.save(), t, state)
+        stepper.begin(t, phase, model.phases[phase].contact_gaps)
+        # a phase stepped at one step throughout asks nothing of the stepper
+        judge = stepper if stepper.active else None
 
-        def observe(t_state, phase=phase, events=events, watch=watch):
+        def observe(t_state, phase=phase, events=events, watch=watch, judge=judge):
             if t_state == watch.t:
                 return True  # the first call sees the start state
             if t_state > model.end_time:
                 return False  # the run's last step went past the time limit: not part of the result
-            accepted = _accept_step(system, watch, t_state, phase, events, recorder, stepper)
+            accepted = _accept_step(system, watch, t_state, phase, events, recorder, judge)
             if accepted and tick is not None:
                 tick(t_state)
             return accepted
 
-        stepper.begin(t, phase, model.phases[phase].contact_gaps)
         if settings.ramp_up_halvings and any(ev.action is not None for ev in events):
             _ramp_up(system, watch, stepper.current, settings.ramp_up_halvings, phase, events, recorder)
         while watch.crossing is None:

@@ -157,6 +157,11 @@ def _finite_values(mapping) -> bool:
     return all(map(math.isfinite, mapping.values()))
 
 
+def _finite_sample(positions: np.ndarray, velocities: np.ndarray, multipliers) -> bool:
+    """Whether one recorded sample is finite in every field."""
+    return bool(np.isfinite(positions).all() and np.isfinite(velocities).all() and _finite_values(multipliers))
+
+
 class Recorder:
     """Collects samples, phase log and energy bookkeeping for both integrators.
 
@@ -188,8 +193,8 @@ class Recorder:
         self.impulsive_loss = 0.0
         # sample indices at which an integral of the powers starts (phase entries)
         self._integral_starts: list[int] = []
-        #: number of samples found finite by :meth:`verify_finite`
-        self._verified = 0
+        #: number of samples when :meth:`verify_finite` last looked
+        self._looked_at = 0
         self._has_damping = bool(np.any(model.damping_matrix))
         self._rows = {name: np.asarray(c.row, dtype=float) for name, c in model.constraints.items()}
         recorders = _RECORDERS.get()
@@ -294,34 +299,38 @@ class Recorder:
         self.multipliers.append(state.multipliers)
 
     def verify_finite(self):
-        """Raise :class:`SimulationError` at the first sample since the last call that is not finite.
+        """Raise :class:`SimulationError` if the last sample is not finite, at the first sample that is not.
 
         The Exudyn path calls it every few dozen steps and whenever a run of
-        steps stops, instead of looking at every step (2 us a step, a few
-        per cent of a run; Exudyn's Newton does not converge on a state that
-        is not finite, so this is a second guard). The error names the phase
-        and the time of the first such sample, which is dropped with the
+        steps stops. It looks at the newest sample only: a state that is not
+        finite does not turn finite again (the steps after it start from it,
+        and Exudyn's Newton does not converge on it), so the newest sample
+        answers for those before it, at the cost of one sample instead of a
+        few dozen (looking at every sample of a batch was 0.7 us a step, an
+        eighth of the observer's Python). :meth:`history` looks at every
+        sample once more when it stacks them, so a run whose samples are not
+        all finite fails in any case. The error names the phase and the time
+        of the first sample that is not finite, which is dropped with the
         samples after it: the partial history ends at the last finite state.
         """
-        start, count = self._verified, len(self.time)
-        if start == count:
+        count = len(self.time)
+        if count == self._looked_at:
             return
-        rows = np.concatenate(self.positions[start:] + self.velocities[start:])
-        if np.isfinite(rows).all() and all(map(_finite_values, self.multipliers[start:])):
-            self._verified = count
-            return
+        self._looked_at = count
+        if not _finite_sample(self.positions[-1], self.velocities[-1], self.multipliers[-1]):
+            self._fail_at_first_non_finite()
+
+    def _fail_at_first_non_finite(self):
+        """Drop the samples from the first one that is not finite on, and raise :class:`SimulationError` there."""
         first = next(
             index
-            for index in range(start, count)
-            if not (
-                np.isfinite(self.positions[index]).all()
-                and np.isfinite(self.velocities[index]).all()
-                and _finite_values(self.multipliers[index])
-            )
+            for index in range(len(self.time))
+            if not _finite_sample(self.positions[index], self.velocities[index], self.multipliers[index])
         )
         phase, time_s = self.phases[int(self.phase_index[first])].name, self.time[first]
         for samples in (self.time, self.positions, self.velocities, self.multipliers):
             del samples[first:]
+        self._looked_at = first
         raise SimulationError(phase, time_s, "the state became NaN or infinite (step too large for a stiff law?)")
 
     @property
@@ -350,9 +359,12 @@ class Recorder:
         self.impulsive_loss += float(loss)
 
     def history(self, wall_time: float, steps: int, stats: IntegratorStats) -> RawHistory:
-        """The recorded run, its powers integrated (:meth:`supplied_work`)."""
+        """The recorded run, its powers integrated (:meth:`supplied_work`); a sample not finite fails it
+        (:meth:`verify_finite`)."""
         t, q, v = self._stacked()
         columns = self._multiplier_columns()
+        if not (np.isfinite(q).all() and np.isfinite(v).all() and all(np.isfinite(c).all() for c in columns.values())):
+            self._fail_at_first_non_finite()
         work, segments = self.supplied_work(t, q, v, columns)
         return self._history((t, q, v), self.phases, wall_time, steps, stats, work, segments, columns)
 

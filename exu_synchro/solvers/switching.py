@@ -98,6 +98,9 @@ def crossed(values: list, previous: list) -> list:
 
 def any_crossed(values: list, previous: list) -> bool:
     """Whether an event rose from negative to non-negative over a step (the per-step test of the Exudyn path)."""
+    # on most steps every event is still negative: one max in C answers (a NaN value never rises, either way)
+    if not values or max(values) < 0.0:
+        return False
     for value, before in zip(values, previous):
         if value >= 0.0 > before:
             return True
@@ -123,8 +126,9 @@ def entry_multipliers(
 
 
 def check_finite(state: StepState):
-    """Raise :class:`SimulationError` if ``state`` is not finite (RADAU5, every sample; the Exudyn path checks its
-    recorded samples in batches, :meth:`~exu_synchro.solvers.history.Recorder.verify_finite`)."""
+    """Raise :class:`SimulationError` if ``state`` is not finite (RADAU5, every sample; the Exudyn path looks at its
+    newest sample every few dozen steps and at every sample when the history is stacked,
+    :meth:`~exu_synchro.solvers.history.Recorder.verify_finite`)."""
     # q . v is NaN or infinite as soon as one entry of q or v is (or beyond 1e154, a failure too);
     # ndarray.dot takes half the time of @ on a few entries (measured: 2.6 against 5.8 us)
     total = float(state.q.dot(state.v)) + sum(state.multipliers.values())

@@ -3,8 +3,9 @@
 The recorder reads the multipliers of a run of samples with the same active
 constraints in one array. The columns must be those of a lookup sample by
 sample, whatever the order in which a sample names its constraints. The
-Exudyn path checks its samples in batches: the first sample that is not
-finite must be the one named, whatever the batch.
+Exudyn path looks at the newest sample every few dozen steps, and the history
+at every sample: the first sample that is not finite must be the one named,
+whichever look finds it.
 """
 
 import math
@@ -61,7 +62,7 @@ def test_the_history_has_each_constraints_multiplier_at_every_sample():
 @pytest.mark.parametrize("field", ["q", "v", "multiplier"])
 def test_verify_finite_names_the_first_sample_that_is_not_finite_and_drops_it(field):
     """Samples 0-4 finite, 5 and 6 with a NaN or an infinity in one field: the error names sample 5's time and
-    phase, and the samples left end at sample 4; finite samples pass, and are not looked at again."""
+    phase, and the samples left end at sample 4; finite samples pass."""
     recorder = Recorder(three_constraint_model(), "exudyn")
     recorder.begin_phase("p", 0.0)
     for index in range(7):
@@ -80,3 +81,24 @@ def test_verify_finite_names_the_first_sample_that_is_not_finite_and_drops_it(fi
     assert failure.value.phase == "p" and failure.value.time == pytest.approx(0.5)
     assert recorder.time == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4])
     recorder.verify_finite()  # what is left is finite
+
+
+@pytest.mark.parametrize("field", ["q", "v", "multiplier"])
+def test_a_sample_not_finite_between_finite_ones_fails_the_history(field):
+    """The periodic look sees the newest sample only, which is finite here; the history looks at every sample and
+    names the one in the middle (sample 3 of 6), dropping it and those after it."""
+    recorder = Recorder(three_constraint_model(), "exudyn")
+    recorder.begin_phase("p", 0.0)
+    for index in range(6):
+        q, v, multipliers = np.zeros(3), np.ones(3), {"a": 1.0}
+        if index == 3:
+            if field == "multiplier":
+                multipliers = {"a": math.inf}
+            else:
+                (q if field == "q" else v)[2] = math.nan
+        recorder.add(StepState(0.1 * index, q, v, multipliers, "p"))
+    recorder.verify_finite()  # the newest sample is finite
+    with pytest.raises(SimulationError, match="NaN or infinite") as failure:
+        recorder.history(0.0, 6, IntegratorStats())
+    assert failure.value.phase == "p" and failure.value.time == pytest.approx(0.3)
+    assert recorder.time == pytest.approx([0.0, 0.1, 0.2])
