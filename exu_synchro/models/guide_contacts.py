@@ -29,6 +29,10 @@ passes symbolic expressions and compiles the result.
 """
 
 
+#: timed guide centres a guide contacts object keeps (:meth:`GuideContacts.centre`)
+RECENT_CENTRES = 8
+
+
 @dataclass(frozen=True)
 class GuideContacts:
     """Coordinates running in a guide with clearance: linear spring-damper flanks, a moving centre.
@@ -94,11 +98,22 @@ class GuideContacts:
         object.__setattr__(self, "_d", np.asarray(self.damping, dtype=float))
         if not (self._index.shape == self._k.shape == self._d.shape):
             raise ValueError("one stiffness and one damping per guide contact")
+        # the timed centre at the last few instants asked for: RADAU5 evaluates its stage times again in every
+        # Newton iteration (58 % of the 2->3 shift's right-hand sides repeat one of the last four instants)
+        object.__setattr__(self, "_recent_centres", {})
 
     def centre(self, t, q, v):
         """Guide centre ``(s, s')`` at time ``t`` (a float, or one per state of a stack of ``q``, ``v``)."""
         if self.driver is None:
-            return self.motion(t)[:2]
+            if not isinstance(t, float):
+                return self.motion(t)[:2]
+            recent = self._recent_centres
+            centre = recent.get(t)
+            if centre is None:
+                if len(recent) >= RECENT_CENTRES:
+                    recent.clear()
+                centre = recent[t] = self.motion(t)[:2]
+            return centre
         x, x_dot = np.asarray(q)[..., self.driver], np.asarray(v)[..., self.driver]
         s, slope, _ = self.motion(x if x.ndim else float(x))
         return s, slope * x_dot
@@ -112,8 +127,8 @@ class GuideContacts:
         s, s_dot = self.centre(t, q, v)
         q, v = np.asarray(q), np.asarray(v)
         if q.ndim == 1:
-            # one state (RADAU5's right-hand side, thousands of times a run): plain indexing is the cheap one
-            return q[self._index] - s, v[self._index] - s_dot
+            # one state (RADAU5's right-hand side, thousands of times a run): ``take`` is the cheap indexing
+            return q.take(self._index) - s, v.take(self._index) - s_dot
         # one guide position per state of a stack
         s, s_dot = np.asarray(s)[..., None], np.asarray(s_dot)[..., None]
         return q[..., self._index] - s, v[..., self._index] - s_dot

@@ -59,6 +59,9 @@ class _ReducedPhase:
             self.pseudo_inverse = np.zeros((model.size, 0))
             self.basis = np.eye(model.size)
         self.free = self.basis.shape[1]
+        #: no constraint: the reduced coordinates are the model's (``N = I``), and the products with ``N`` are skipped
+        #: in the right-hand side and the Jacobian (``N z`` is ``z`` to the bit, and so is ``A N``)
+        self._unreduced = not rows.shape[0]
         #: length of the integrated state: (z, z'), or the dummy coordinate
         self.size = max(2 * self.free, 1)
         self.reduced_mass = self.basis.T @ model.mass_matrix @ self.basis
@@ -93,6 +96,8 @@ class _ReducedPhase:
     def _positions_velocities(self, t: float, y: np.ndarray):
         offset_q, offset_v, offset_a, inertia = self._offsets(t)
         free = self.free
+        if self._unreduced:
+            return y[:free] + offset_q, y[free : 2 * free] + offset_v, offset_a, inertia
         return self.basis @ y[:free] + offset_q, self.basis @ y[free : 2 * free] + offset_v, offset_a, inertia
 
     def _accelerations(self, t: float, y: np.ndarray) -> np.ndarray:
@@ -135,8 +140,12 @@ class _ReducedPhase:
         q, v, _, _ = self._positions_velocities(t, y)
         d_q, d_v = model.force_jacobian(self.phase, t, q, v)
         jacobian[:free, free:] = np.eye(free)
-        jacobian[free:, :free] = self._inverse_reduced_mass_nt @ (d_q - model.stiffness_matrix) @ self.basis
-        jacobian[free:, free:] = self._inverse_reduced_mass_nt @ (d_v - model.damping_matrix) @ self.basis
+        by_position = self._inverse_reduced_mass_nt @ (d_q - model.stiffness_matrix)
+        by_velocity = self._inverse_reduced_mass_nt @ (d_v - model.damping_matrix)
+        if not self._unreduced:
+            by_position, by_velocity = by_position @ self.basis, by_velocity @ self.basis
+        jacobian[free:, :free] = by_position
+        jacobian[free:, free:] = by_velocity
         return jacobian
 
 

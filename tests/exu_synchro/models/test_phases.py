@@ -15,7 +15,7 @@ from cam_fem.pin import PinModel, PinSection
 from exu_synchro.cases import parse_case
 from exu_synchro.models.contact_laws import LineContactFlanks
 from exu_synchro.models.gearshift import build_gearshift_model, gearshift_parts
-from exu_synchro.models.guide_contacts import GuideContacts
+from exu_synchro.models.guide_contacts import RECENT_CENTRES, GuideContacts
 from exu_synchro.models.phases import Event, Phase, PhaseModel
 from exu_synchro.solvers import SolverSettings, integrate
 from exu_synchro.solvers.exudyn_adapter import ExudynSystem
@@ -412,3 +412,23 @@ def test_a_state_coordinate_holds_no_kinetic_energy_and_both_integrators_close_t
         PhaseModel(
             ("x",), np.eye(1), [0.0], [0.0], {}, {"push": model().phases["push"]}, "push", 1.0, state_coordinates=(3,)
         )
+
+
+def test_a_timed_guide_gives_the_centre_of_the_instant_asked_whatever_it_keeps():
+    """The guide keeps its centre at the last few instants (RADAU5 asks for its stage times again and again): every
+    answer is the motion at the instant asked, in any order, with float and numpy times, past the number it keeps."""
+    calls = []
+
+    def counted_guide(t, ops=None):
+        calls.append(t)
+        return steady_guide(t, ops)
+
+    contacts = GuideContacts((0,), (STIFFNESS,), (DAMPING,), BACKLASH, counted_guide)
+    q, v = np.zeros(1), np.zeros(1)
+    instants = [0.1, 0.2, np.float64(0.1), 0.3, 0.2, *np.linspace(0.0, 1.0, 3 * RECENT_CENTRES), 0.1]
+    for t in instants:
+        assert contacts.centre(t, q, v) == pytest.approx(steady_guide(t)[:2], rel=0.0, abs=0.0)
+    assert len(calls) < len(instants)  # the repeated instants were kept
+    stacked_times = np.array([0.1, 0.4])
+    centre, rate = contacts.centre(stacked_times, np.zeros((2, 1)), np.zeros((2, 1)))
+    assert centre.tolist() == [CENTRE + SPEED * 0.1, CENTRE + SPEED * 0.4]
