@@ -5,11 +5,13 @@
 Issue 11 asks every shipped shift's fast path (``simulate(case)``) to take at
 most 1.5x the time of its bare Exudyn model (``bench/shift.py``: the same
 items and steps, Exudyn's own loop, no Python). This script says what the
-difference is made of. For each case it first times the bare model and the
-fast path in turn (CPU time, best of ``--repeat``), as ``shift.py`` does. It
-then runs the fast path ``--repeat`` more times with a timer around each of
-its parts that the bare model does not have, and prints each part's exclusive
-time (a part called inside another counts for itself only):
+difference is made of. For each case it runs ``--repeat`` rounds, each of
+the bare model, the fast path and the fast path again with a timer around
+each of its parts that the bare model does not have, and prints the medians
+of the rounds (the wall clock throughout: the machine's changes of speed move
+the three alike, and a wall-clock read costs no system call, twice a step).
+A part's time is exclusive (a part called inside another counts for itself
+only):
 
 - ``per-step observer``: the Python that looks at every step from Exudyn's
   PostStep function (``exudyn_loop._accept_step``: the state read, the event
@@ -28,22 +30,20 @@ time (a part called inside another counts for itself only):
 
 Building the model and its Exudyn system is in both paths and is printed for
 reference. The timers cost about half a microsecond a call, so the
-instrumented run is a few per cent slower than the plain one (both totals
-are printed; the plain ones are CPU times, the instrumented run and its parts
-are timed by the wall clock, whose reads cost no system call). The last
-line of each case gives the ratio the fast path would have to its bare model
-with a free per-step observer, and with free history and results on top: the
-bounds of what a leaner observer or a leaner result evaluation can do for the
-target.
+instrumented run is a few per cent slower than the plain one (both are
+printed). The last line of each case gives the ratio the fast path would have
+to its bare model with a free per-step observer, and with free history and
+results on top: the bounds of what a leaner observer or a leaner result
+evaluation can do for the target.
 """
 
 import argparse
-import time
+import statistics
 import warnings
 from time import perf_counter_ns
 
 # the script's own folder is on sys.path when it runs as `python bench/NAME.py`
-from _timing import CASES, bare_run, best_of, cases_matching
+from _timing import CASES, bare_run, cases_matching
 
 import exu_synchro.simulation as simulation
 from exu_synchro import load_case
@@ -98,37 +98,43 @@ def main():
 
 
 def report(path, repeat):
-    """Time one case plainly and by parts; print the parts and the bounds."""
+    """Time one case plainly and by parts, in rounds; print the parts and the bounds."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         case = load_case(path)
     shift_time = simulation.simulate(case).metrics["shift_time"]
-    (bare, _), (fast, _) = best_of(
-        repeat,
-        lambda: bare_run(case, build_gearshift_model, shift_time),
-        lambda: simulation.simulate(case),
-        clock=time.process_time,
-    )
     timers = _ExclusiveTimers()
     originals = [(owner, name, getattr(owner, name)) for owner, name, _ in PARTS]
-    for (owner, name, part), (_, _, function) in zip(PARTS, originals):
-        setattr(owner, name, timers.wrap(function, part))
-    try:
-        # the parts' clock (the wall: a CPU-time read costs a system call, twice a step)
-        start = perf_counter_ns()
-        for _ in range(repeat):
-            simulation.simulate(case)
-        instrumented = (perf_counter_ns() - start) / repeat * 1e-9
-    finally:
-        for owner, name, function in originals:
+    instrumented = [
+        (owner, name, timers.wrap(function, part)) for (owner, name, part), (*_, function) in zip(PARTS, originals)
+    ]
+    rounds = []
+    for _ in range(repeat):
+        # one round: the bare model, the fast path, the fast path by parts; the medians of the rounds are
+        # taken together, so that the machine's changes of speed move them alike
+        run = {"bare": _wall(lambda: bare_run(case, build_gearshift_model, shift_time))}
+        run["fast path"] = _wall(lambda: simulation.simulate(case))
+        timers.totals = {}
+        for owner, name, function in instrumented:
             setattr(owner, name, function)
-    parts = {part: total / repeat * 1e-9 for part, total in timers.totals.items()}
-    parts["stepping and the rest"] = parts.pop("integration")
-    timed = sum(parts.values())
-    parts["results"] = max(instrumented - timed, 0.0)
+        try:
+            total = _wall(lambda: simulation.simulate(case))
+        finally:
+            for owner, name, function in originals:
+                setattr(owner, name, function)
+        run.update((part, elapsed * 1e-9) for part, elapsed in timers.totals.items())
+        run["stepping and the rest"] = run.pop("integration")
+        run["results"] = max(
+            total - sum(run[part] for part in timers.totals if part != "integration") - run["stepping and the rest"],
+            0.0,
+        )
+        run["instrumented"] = total
+        rounds.append(run)
+    median = {key: statistics.median(run.get(key, 0.0) for run in rounds) for key in rounds[0]}
+    bare, fast = median["bare"], median["fast path"]
     print(
         f"{case.name}: bare {bare * 1e3:.1f} ms, fast path {fast * 1e3:.1f} ms ({fast / bare:.2f}x), "
-        f"instrumented {instrumented * 1e3:.1f} ms"
+        f"instrumented {median['instrumented'] * 1e3:.1f} ms (medians of {repeat} rounds, wall clock)"
     )
     print(f"  {'part':<26}{'ms':>8}{'of bare':>9}")
     for part in (
@@ -141,13 +147,19 @@ def report(path, repeat):
         "history",
         "results",
     ):
-        print(f"  {part:<26}{parts.get(part, 0.0) * 1e3:8.2f}{parts.get(part, 0.0) / bare:9.2f}")
-    observer = parts.get("per-step observer", 0.0)
-    evaluation = parts.get("history", 0.0) + parts["results"]
+        print(f"  {part:<26}{median.get(part, 0.0) * 1e3:8.2f}{median.get(part, 0.0) / bare:9.2f}")
+    observer = median.get("per-step observer", 0.0)
+    evaluation = median.get("history", 0.0) + median["results"]
     print(
         f"  bounds: with a free observer {(fast - observer) / bare:.2f}x; "
         f"with free history and results too {(fast - observer - evaluation) / bare:.2f}x (target 1.5x)"
     )
+
+
+def _wall(function) -> float:
+    start = perf_counter_ns()
+    function()
+    return (perf_counter_ns() - start) * 1e-9
 
 
 if __name__ == "__main__":
