@@ -60,7 +60,8 @@ class _ReducedPhase:
             self.basis = np.eye(model.size)
         self.free = self.basis.shape[1]
         #: no constraint: the reduced coordinates are the model's (``N = I``), and the products with ``N`` are skipped
-        #: in the right-hand side and the Jacobian (``N z`` is ``z`` to the bit, and so is ``A N``)
+        #: in the right-hand side and the Jacobian (``N z`` is ``z``, ``A N`` is ``A``: the shipped cases' results
+        #: stayed bitwise the same)
         self._unreduced = not rows.shape[0]
         #: length of the integrated state: (z, z'), or the dummy coordinate
         self.size = max(2 * self.free, 1)
