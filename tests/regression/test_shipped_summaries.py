@@ -83,13 +83,37 @@ run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two
 recordings agreed bitwise), another CPU may still round differently, and that
 grows through the event location to ~1e-12-1e-10; a changed model or law moves
-these values by far more. Slow (about 3 minutes on 2 cores): run with
+these values by far more. The CPU also chooses OpenBLAS's kernels, which round
+differently: with its SkylakeX kernels (an AVX-512 machine's default), 30 of
+the 34 entries differed beyond 1e-9 (measured 2026-12-24: energy balance
+residuals by up to 13 % of themselves, RADAU5's phase times by up to 2.6e-4, the
+cam work by 7.7e-4). The subprocess therefore asks OpenBLAS for its Haswell
+kernels on every x86-64 machine with AVX2 (``OPENBLAS_CORETYPE``), with which 33
+of the 34 entries reproduce the recording to 1e-9. Slow (about 3 minutes on 2 cores): run with
 ``pytest -m slow tests/regression``.
+
+One entry does not hold to round-off across machines: RADAU5 on the detailed 2->3 shift
+(:data:`KERNEL_SENSITIVE`). Its strikes and cone switches make scipy's step control take another
+step sequence when anything rounds differently, and its results then move within the reference's
+own accuracy (rtol 1e-4). It differs from the recording even on the Haswell kernels (what else the
+recording's machine rounded differently, its numpy and scipy releases for instance, is not
+recorded). Measured on 2026-12-24 (sixteenth session) on an AMD EPYC machine, with the recording's
+files: on OpenBLAS's Haswell kernels 546 steps instead of 547, times within 2.4e-5 relative, peak
+pin force 2.4e-5, wear total 7e-5, energy balance residual 8.7e-4 instead of 8.4e-4; on its
+SkylakeX kernels (``OPENBLAS_CORETYPE=SkylakeX``) 544 steps, times within 2.7e-4 (the cone phase's
+duration), peak pin force 1.25e-4, wear total 3.6e-4, residual 9.1e-4. The pin's unloaded tail
+nodes (peak loads of 0.01-0.02 N against 1079 N) touch or not, so the node arrays move by up to 3 %
+of their maxima. The entry is compared at :data:`SENSITIVE_TOLERANCE` on its numbers, its energy
+balance residual within :data:`SENSITIVE_BALANCE` absolute (the gate is 1e-3) and its step count
+within 1 %; its node arrays are left out (their totals and uniformities are compared).
+The Exudyn entry of the same shift is compared to round-off, and the slow agreement tests check the
+reference against Exudyn.
 """
 
 import json
 import math
 import os
+import platform
 import subprocess
 import sys
 from pathlib import Path
@@ -100,17 +124,27 @@ ROOT = Path(__file__).resolve().parents[2]
 RECORDED = json.loads((Path(__file__).parent / "summaries_2026-12-23.json").read_text())
 TOLERANCE = 1e-9
 NOT_RESULTS = {"wall_time"}
+#: entries whose step sequence the BLAS library's rounding changes (module docstring)
+KERNEL_SENSITIVE = {"robotized_2to3_cycloidal_detailed.radau"}
+#: their numbers: a tenth of their reference's rtol (1e-4) would be below the spread measured, ten times it
+#: leaves a margin of about 4 over the largest (3.6e-4, the wear total with SkylakeX kernels)
+SENSITIVE_TOLERANCE = 1e-3
+#: their energy balance residual, absolute: about three times the largest spread measured (7.2e-5)
+SENSITIVE_BALANCE = 2e-4
+#: their per-node arrays, left out
+NODE_ARRAYS = {"pin_node_peak_loads", "wear_pin", "wear_groove"}
 
 
-def _differences(recorded, now, path=""):
-    """Every place where ``now`` differs from ``recorded`` beyond the tolerance."""
+def _differences(recorded, now, path="", sensitive=False):
+    """Every place where ``now`` differs from ``recorded`` beyond the tolerance (``sensitive``: the looser rules of a
+    :data:`KERNEL_SENSITIVE` entry)."""
     if isinstance(recorded, dict):
-        keys = (set(recorded) | set(now)) - NOT_RESULTS
+        keys = (set(recorded) | set(now)) - NOT_RESULTS - (NODE_ARRAYS if sensitive and not path else set())
         return [
             d
             for key in sorted(keys)
             for d in (
-                _differences(recorded[key], now[key], f"{path}.{key}")
+                _differences(recorded[key], now[key], f"{path}.{key}", sensitive)
                 if key in recorded and key in now
                 else [f"{path}.{key}: only in {'the recording' if key in recorded else 'this run'}"]
             )
@@ -118,11 +152,17 @@ def _differences(recorded, now, path=""):
     if isinstance(recorded, list):
         if len(recorded) != len(now):
             return [f"{path}: {len(now)} entries, recorded {len(recorded)}"]
-        return [d for i, (a, b) in enumerate(zip(recorded, now)) for d in _differences(a, b, f"{path}[{i}]")]
-    if isinstance(recorded, float) and isinstance(now, (int, float)):
-        close = math.isclose(recorded, now, rel_tol=TOLERANCE, abs_tol=0.0) or recorded == now
-        return [] if close else [f"{path}: {now!r}, recorded {recorded!r}"]
-    return [] if recorded == now else [f"{path}: {now!r}, recorded {recorded!r}"]
+        return [d for i, (a, b) in enumerate(zip(recorded, now)) for d in _differences(a, b, f"{path}[{i}]", sensitive)]
+    if sensitive and path == ".energy_balance_error":
+        close = abs(now - recorded) <= SENSITIVE_BALANCE
+    elif sensitive and path == ".steps":
+        close = abs(now - recorded) <= 0.01 * recorded
+    elif isinstance(recorded, float) and isinstance(now, (int, float)):
+        tolerance = SENSITIVE_TOLERANCE if sensitive else TOLERANCE
+        close = math.isclose(recorded, now, rel_tol=tolerance, abs_tol=0.0) or recorded == now
+    else:
+        close = recorded == now
+    return [] if close else [f"{path}: {now!r}, recorded {recorded!r}"]
 
 
 RUN_ALL = """
@@ -137,10 +177,20 @@ print(json.dumps(summaries))
 """
 
 
+def _has_avx2() -> bool:
+    """Whether the CPU runs OpenBLAS's Haswell kernels (an x86-64 with AVX2; Linux says so in /proc/cpuinfo)."""
+    try:
+        return platform.machine() in ("x86_64", "AMD64") and " avx2" in Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return False
+
+
 @pytest.fixture(scope="module")
 def summaries():
     """Every recorded case run now, in one subprocess with one BLAS thread."""
     environment = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    if _has_avx2():
+        environment["OPENBLAS_CORETYPE"] = "Haswell"
     run = subprocess.run(
         [sys.executable, "-c", RUN_ALL, str(ROOT), *sorted(RECORDED)],
         env=environment,
@@ -155,5 +205,16 @@ def summaries():
 @pytest.mark.slow
 @pytest.mark.parametrize("label", sorted(RECORDED))
 def test_summary_is_as_recorded(label, summaries):
-    differences = _differences(RECORDED[label], summaries[label])
+    differences = _differences(RECORDED[label], summaries[label], sensitive=label in KERNEL_SENSITIVE)
     assert not differences, "\n".join(differences[:20])
+
+
+def test_the_rules_of_a_kernel_sensitive_entry_still_see_a_change():
+    """The looser rules pass the spread measured across BLAS kernels and fail beyond it: a number off by 2e-3, a
+    residual off by 3e-4, 2 % more steps, another strike count."""
+    recorded = {"shift_time": 0.1, "energy_balance_error": 8.4e-4, "steps": 547, "strike_count": 1, "wear_pin": [1.0]}
+    within = {"shift_time": 0.1 * (1 + 3.6e-4), "energy_balance_error": 9.1e-4, "steps": 544, "strike_count": 1}
+    assert _differences(recorded, {**within, "wear_pin": [2.0]}, sensitive=True) == []
+    assert _differences(recorded, {**within, "wear_pin": [2.0]}) != []
+    for change in ({"shift_time": 0.1002}, {"energy_balance_error": 1.14e-3}, {"steps": 558}, {"strike_count": 2}):
+        assert _differences(recorded, {**within, **change, "wear_pin": [1.0]}, sensitive=True) != [], change
