@@ -89,7 +89,12 @@ def test_zeros_and_single_cases():
 
 @pytest.mark.slow
 def test_the_recorded_integrator_spread_is_the_measured_one():
-    """Re-measure the spread on the demo's five cases (both integrators, about two minutes)."""
+    """Re-measure the spread on the demo's five cases (both integrators, about a minute).
+
+    The table holds the larger of two measurements, on OpenBLAS's Haswell and SkylakeX kernels, which
+    differ by up to 2.1x (RADAU5's steps follow the rounding): it must not be below this machine's
+    measurement, and not stale, at most three times it.
+    """
     from exu_synchro.comparison import demo_case_files, measure_integrator_spread
     from exu_synchro.comparison.verdicts import MEASURED_INTEGRATOR_SPREAD
 
@@ -97,8 +102,8 @@ def test_the_recorded_integrator_spread_is_the_measured_one():
     assert set(measured) == set(MEASURED_INTEGRATOR_SPREAD)
     for key, value in measured.items():
         recorded = MEASURED_INTEGRATOR_SPREAD[key]
-        # never below the measurement (a spread would be ranked), and not stale (at most twice it, or 1e-6)
-        assert value <= recorded <= max(2.0 * value, 1e-6), (key, value, recorded)
+        # never below the measurement (a spread would be ranked), and not stale (at most three times it, or 1e-6)
+        assert value <= recorded <= max(3.0 * value, 1e-6), (key, value, recorded)
 
 
 def test_a_gearshift_comparison_widens_the_tie_by_the_integrator_spread():

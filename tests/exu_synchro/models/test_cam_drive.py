@@ -163,9 +163,12 @@ def test_motor_cam_with_the_constant_speed_groove_meets_radau(case_data, run_cas
 
     The groove's velocity steps strike the pin into a rattle while the cam angle, not time, moves
     the groove; the strikes are stepped at the 0.01 ms contact step. Against RADAU5: the same phases
-    and strikes, times within 1e-4 and the peak pin force within 1e-3 (measured 3.6e-5, 4.3e-5 and
-    2.4e-5), both energy balances below 1e-4 (measured 3.5e-6 and 3.9e-5). Slow: RADAU5 takes about
-    36 s.
+    and strikes, times within 5e-4 and the peak pin force within 1e-3, both energy balances below
+    1e-4. Measured 2026-12-24 on OpenBLAS's Haswell kernels: times 2.5e-5 and 3.1e-5, peak pin force
+    5.4e-6, balances 3.6e-6 and 3.8e-5; on its SkylakeX kernels (an AVX-512 machine's default)
+    RADAU5's rattle takes other steps: times 1.2e-4 and 1.4e-4, peak pin force 1.8e-4. The time
+    tolerance is three times the larger, and above the reference's own accuracy (its tolerance study
+    measured times within 1.7e-4 of a tight run). Slow: RADAU5 takes a few seconds.
     """
     data = case_data(MOTOR)
     data["cam"]["motion_law"] = "constant_speed"
@@ -173,7 +176,7 @@ def test_motor_cam_with_the_constant_speed_groove_meets_radau(case_data, run_cas
     exudyn, radau = run_case(data), run_case(data, "radau")
     assert [p.name for p in exudyn.phases] == [p.name for p in radau.phases]
     assert len(exudyn.metrics["impacts"]) == len(radau.metrics["impacts"])
-    for key, tolerance in (("shift_time", 1e-4), ("synchronization_time", 1e-4), ("peak_pin_force", 1e-3)):
+    for key, tolerance in (("shift_time", 5e-4), ("synchronization_time", 5e-4), ("peak_pin_force", 1e-3)):
         assert exudyn.metrics[key] == pytest.approx(radau.metrics[key], rel=tolerance), key
     for result in (exudyn, radau):
         assert result.metrics["energy_balance_error"] < 1e-4
