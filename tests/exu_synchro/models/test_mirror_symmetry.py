@@ -8,7 +8,11 @@ differences step away from zero, so the mirrored run follows the mirrored
 Newton iterates: the two runs agree to round-off. The tolerance, 1e-9
 relative, is far below the event-location tolerance (1e-7 s), so a direction
 error anywhere in the phase machine (one that shifts an event by a single
-step) fails the test.
+step) fails the test. A phase duration also passes within 1 ps: the 37 ns of
+phase 3b is the difference of two switch times near 50 ms, and on OpenBLAS's
+SkylakeX kernels (an AVX-512 machine's default) RADAU5's mirrored run put it
+3.7e-14 s (1.0e-9 of itself) from the original's, while on its Haswell
+kernels the two agree within 1e-9 of it (measured 2026-12-24).
 """
 
 import math
@@ -25,6 +29,8 @@ SHIPPED = ["generic_synchronizer", "generic_synchronizer_force_control", "generi
 RELATIVE = 1e-9
 #: energy_balance_error is a residual over the work done: compared absolutely (round-off of the sums)
 BALANCE_ABSOLUTE = 1e-9
+#: phase durations [ms] also agree within 1 ps (see the module docstring)
+DURATION_ABSOLUTE_MS = 1e-9
 
 
 def _mirrored(data):
@@ -67,6 +73,9 @@ def test_negated_speeds_give_the_same_shift(case_data, name, integrator):
             assert other == value, path
         elif path == ".energy_balance_error":
             assert other == pytest.approx(value, abs=BALANCE_ABSOLUTE), path
+        elif path.startswith(".phase_durations_ms."):
+            assert other == pytest.approx(value, rel=RELATIVE, abs=DURATION_ABSOLUTE_MS), path
+            compared += 1
         else:
             assert abs(other) == pytest.approx(abs(value), rel=RELATIVE, abs=1e-300), path
             compared += 1
