@@ -260,8 +260,8 @@ def verdicts(
         ``best`` (the marked best cases, best first) and ``worst_cases``
         (the marked worst cases; both empty for a tie, a single case or a
         refused row), ``winner`` (the best value's case), ``runner_up``
-        (the best case outside the best group; for a tie the second
-        ranked), ``margin`` (display units) and ``margin_percent`` (of the
+        (the best case outside the tolerance of the best value; for a tie
+        the second ranked), ``margin`` (display units) and ``margin_percent`` (of the
         row's scale) between them, ``tie`` (the whole row within the
         tolerance), ``tied`` (the cases within the tolerance of the best),
         ``worst`` (the worst value's case), ``spread_percent`` (best vs

@@ -35,9 +35,12 @@ def verdict_table(comparison: dict) -> str:
 
 
 def verdict_sentence(row: dict, labels: dict[str, str] | None = None) -> str:
-    """``cycloidal ~ harmonic best by 6.5 % (7.211 ms) over polynomial_345; worst: constant_speed``.
+    """``best: cycloidal ~ harmonic by 6.5 % (7.211 ms) over polynomial_345; worst: constant_speed``.
 
-    Or the tie, single-case and refused wordings (:func:`exu_synchro.comparison.verdicts.verdicts`).
+    Cases within the tolerance of both ends, which neither mark takes, are named last (``; within 1 %
+    of both: harmonic``): the margin is to the best case outside the best value's tolerance, so a
+    reader must see that these are near the best too. Or the tie, single-case and refused wordings
+    (:func:`exu_synchro.comparison.verdicts.verdicts`).
     """
     labels = labels or {}
 
@@ -57,7 +60,11 @@ def verdict_sentence(row: dict, labels: dict[str, str] | None = None) -> str:
     sentence = (
         f"best: {names(row['best'])} by {row['margin_percent']:.1f} % ({amount}) over {names([row['runner_up']])}"
     )
-    return sentence + f"; worst: {names(row['worst_cases'])}"
+    sentence += f"; worst: {names(row['worst_cases'])}"
+    between = [name for name in row["tied"] if name not in row["best"]]
+    if between:
+        sentence += f"; within {row['tolerance_percent']:g} % of both: {names(between)}"
+    return sentence
 
 
 def format_value(value, digits: int = 4) -> str:

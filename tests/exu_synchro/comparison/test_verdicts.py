@@ -37,6 +37,17 @@ def test_a_clear_step_marks_best_and_worst():
     assert verdict_sentence(row).endswith("; worst: constant")
 
 
+def test_cases_near_both_ends_are_named_in_the_sentence():
+    # the demo's total wear: constant speed lowest, cycloidal highest, harmonic within 1 % of both
+    row = _row(_cases(cycloidal=3655.0, constant=3615.0, harmonic=3619.0))
+    assert row["best"] == ["constant"] and row["worst_cases"] == ["cycloidal"] and row["runner_up"] == "cycloidal"
+    assert verdict_sentence(row) == (
+        "best: constant by 1.1 % (40 N) over cycloidal; worst: cycloidal; within 1 % of both: harmonic"
+    )
+    clear = _row(_cases(cycloidal=3655.0, constant=3615.0, harmonic=3616.0))  # harmonic near the best only
+    assert verdict_sentence(clear) == "best: constant ~ harmonic by 1.1 % (40 N) over cycloidal; worst: cycloidal"
+
+
 def test_equal_values_share_their_mark():
     # 0.1512 m/s twice, 7e-9 apart: both worst, neither alone red
     row = _row(_cases(cycloidal=0.15119999251, trapezoid=0.1511999997, harmonic=0.11875, constant=0.0756))
