@@ -85,9 +85,9 @@ recordings agreed bitwise), another CPU may still round differently, and that
 grows through the event location to ~1e-12-1e-10; a changed model or law moves
 these values by far more. The CPU also chooses OpenBLAS's kernels, which round
 differently: with its SkylakeX kernels (an AVX-512 machine's default), 30 of
-the 34 entries differed beyond 1e-9 (measured 2026-12-24: energy balance
-residuals by up to 13 % of themselves, RADAU5's phase times by up to 2.6e-4, the
-cam work by 7.7e-4). The subprocess therefore asks OpenBLAS for its Haswell
+the 34 entries differed beyond 1e-9 (measured 2026-12-24: Exudyn's by
+round-off, an energy balance residual of 6e-8 by 1.5e-3 of itself; RADAU5's
+phase times by up to 2.6e-4, its cam work by 7.7e-4). The subprocess therefore asks OpenBLAS for its Haswell
 kernels on every x86-64 machine with AVX2 (``OPENBLAS_CORETYPE``), with which 33
 of the 34 entries reproduce the recording to 1e-9. Slow (about 3 minutes on 2 cores): run with
 ``pytest -m slow tests/regression``.
