@@ -52,7 +52,8 @@ def verdict_sentence(row: dict, labels: dict[str, str] | None = None) -> str:
     if row["runner_up"] is None:
         return f"{names([row['winner']])} (only case)"
     tolerance = f"{row['tolerance_percent']:g} %"
-    if row.get("integrator_spread_percent") is not None:
+    # named only where the spread, not the step tolerance, sets the tolerance (a tie at the 1 % step is no spread's)
+    if (row.get("integrator_spread_percent") or 0.0) > row["step_tolerance_percent"]:
         tolerance += " (with the integrator spread)"
     if row["tie"]:
         return f"tie within {tolerance}: {names(row['tied'])} (spread {row['spread_percent']:.1f} %)"

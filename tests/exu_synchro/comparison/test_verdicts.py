@@ -89,6 +89,9 @@ def test_the_integrator_spread_widens_the_tie():
     assert widened["tolerance_percent"] == pytest.approx(100.0 * (70.05 - 65.44) / 70.05)
     assert widened["step_tolerance_percent"] == pytest.approx(5.0)
     assert "with the integrator spread" in verdict_sentence(widened)
+    # a spread below the step tolerance sets nothing, and the sentence does not name it
+    narrow = _row(_cases(cycloidal=70.05, trapezoid=70.0), ring, {"m": 1e-5})
+    assert narrow["tie"] and verdict_sentence(narrow) == "tie within 5 %: trapezoid ~ cycloidal (spread 0.1 %)"
 
 
 def test_zeros_and_single_cases():
