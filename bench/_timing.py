@@ -22,7 +22,8 @@ def cases_matching(parser, pattern: str) -> list[Path]:
     return paths
 
 
-def _elapsed(function, clock):
+def elapsed(function, clock) -> float:
+    """Time [s] of one call of ``function`` on ``clock``."""
     start = clock()
     function()
     return clock() - start
@@ -40,7 +41,7 @@ def best_of(repeat, *functions, clock=time.perf_counter):
     times = [[] for _ in functions]
     for _ in range(repeat):
         for function, record in zip(functions, times):
-            record.append(_elapsed(function, clock))
+            record.append(elapsed(function, clock))
     return [(min(record), statistics.median(record)) for record in times]
 
 

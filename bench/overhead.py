@@ -40,10 +40,10 @@ evaluation can do for the target.
 import argparse
 import statistics
 import warnings
-from time import perf_counter_ns
+from time import perf_counter, perf_counter_ns
 
 # the script's own folder is on sys.path when it runs as `python bench/NAME.py`
-from _timing import CASES, bare_run, cases_matching
+from _timing import CASES, bare_run, cases_matching, elapsed
 
 import exu_synchro.simulation as simulation
 from exu_synchro import load_case
@@ -112,22 +112,20 @@ def report(path, repeat):
     for _ in range(repeat):
         # one round: the bare model, the fast path, the fast path by parts; the medians of the rounds are
         # taken together, so that the machine's changes of speed move them alike
-        run = {"bare": _wall(lambda: bare_run(case, build_gearshift_model, shift_time))}
-        run["fast path"] = _wall(lambda: simulation.simulate(case))
+        run = {"bare": elapsed(lambda: bare_run(case, build_gearshift_model, shift_time), perf_counter)}
+        run["fast path"] = elapsed(lambda: simulation.simulate(case), perf_counter)
         timers.totals = {}
         for owner, name, function in instrumented:
             setattr(owner, name, function)
         try:
-            total = _wall(lambda: simulation.simulate(case))
+            total = elapsed(lambda: simulation.simulate(case), perf_counter)
         finally:
             for owner, name, function in originals:
                 setattr(owner, name, function)
-        run.update((part, elapsed * 1e-9) for part, elapsed in timers.totals.items())
+        run.update((part, nanoseconds * 1e-9) for part, nanoseconds in timers.totals.items())
         run["stepping and the rest"] = run.pop("integration")
-        run["results"] = max(
-            total - sum(run[part] for part in timers.totals if part != "integration") - run["stepping and the rest"],
-            0.0,
-        )
+        # the parts are exclusive: what they leave of the whole run is the result evaluation
+        run["results"] = max(total - sum(timers.totals.values()) * 1e-9, 0.0)
         run["instrumented"] = total
         rounds.append(run)
     median = {key: statistics.median(run.get(key, 0.0) for run in rounds) for key in rounds[0]}
@@ -154,12 +152,6 @@ def report(path, repeat):
         f"  bounds: with a free observer {(fast - observer) / bare:.2f}x; "
         f"with free history and results too {(fast - observer - evaluation) / bare:.2f}x (target 1.5x)"
     )
-
-
-def _wall(function) -> float:
-    start = perf_counter_ns()
-    function()
-    return (perf_counter_ns() - start) * 1e-9
 
 
 if __name__ == "__main__":
