@@ -164,10 +164,15 @@ def gearshift_outputs(parts: GearshiftParts):
     def cone_torque(history):
         synchronizer = parts.synchronizer
         t, q, v = history.time, history.positions, history.velocities
-        engine_phase = history.phase_names().astype(str)
         torque = np.zeros(t.size)
-        for name in set(engine_phase):
-            rows = np.flatnonzero(engine_phase == name)
+        # the samples of each engine phase, by the index of its records (comparing names sample by sample costs more)
+        records = {}
+        for index, record in enumerate(history.phases):
+            records.setdefault(record.name, []).append(index)
+        for name, indices in records.items():
+            rows = np.flatnonzero(np.isin(history.phase_index, indices))
+            if not rows.size:
+                continue  # a phase of zero duration has no sample
             if synchronizer.stacked_laws:
                 torque[rows] = synchronizer.cone_torque_on_gear(force_phase(name), t[rows], q[rows].T, v[rows].T)
             else:

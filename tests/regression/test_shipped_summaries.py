@@ -78,6 +78,15 @@ synchronization times moved by at most 1.7e-4 relative, peak pin forces by 3.0e-
 4.8e-4 of the largest (the unloaded tail nodes' 0.01-0.1 N against 270 N), the pin wear profile by
 1.6e-5 of its maximum, energy balance residuals by up to 31 % of themselves (all below 9e-4 as before);
 strike counts stayed; the steps fell from 1638-4970 to 547-1749; every other entry agreed to 1e-9.
+The 18 Exudyn entries were re-taken on 2026-12-24 (seventeenth session) when a step redone from a saved
+state went on from the saved generalized-alpha algorithmic accelerations instead of accelerations
+consistent with the state (every event location, ramp-up and redone steady step; tests/exu_synchro/
+solvers/test_restored_steps.py): shift and synchronization times moved by at most 3.3e-6 relative
+(the 3->4 cycloidal shift's phase II), peak pin and shift forces by 2.8e-6, the pin force at ring
+contact by 2.4e-5 (detailed 2->3), wear totals and uniformities by up to 1.8e-5, the stand-alone
+synchronizer's 42 ns phase 3b by 9.5e-4 of itself (0.04 ps); step counts stayed but one (the inverse
+synchronizer, 2201 -> 2200), strike counts stayed; the energy balance residuals of the nine shifts with
+smooth laws fell by 6-31 % (2->3 cycloidal 8.1e-5 -> 6.3e-5); every RADAU5 entry agreed to 1e-9.
 The cases
 run in one subprocess with a single BLAS thread (simulate also pins one).
 Tolerance 1e-9 relative: single-threaded runs are deterministic (two

@@ -33,12 +33,14 @@ __all__ = ["ExudynSystem", "SolverSettings"]
 
 
 class _Snapshot(NamedTuple):
-    """A saved solver state: Exudyn's system state, the accelerations, the time, whether the next step restarts."""
+    """A saved solver state: Exudyn's system state, the accelerations, the time, how the next step starts (a "restart"
+    or a "reinit", :meth:`ExudynSystem._initialize_at`), generalized-alpha's algorithmic accelerations."""
 
     state: list
     accelerations: np.ndarray
     time: float
-    restart: bool
+    mode: str
+    algorithmic: np.ndarray
 
 
 class ExudynSystem(ItemBuilder):
@@ -165,9 +167,8 @@ class ExudynSystem(ItemBuilder):
         #: width [s] of every event bracket (the located time's uncertainty)
         self.bracket_widths = []
         self._mode = "restart"
-        #: the snapshot just restored, until the next initialisation; (snapshot, time, phase, consistent
-        #: accelerations) of the last restored snapshot initialised (:meth:`_initialize_at`)
-        self._restored = self._consistent = None
+        #: the snapshot just restored, until the next initialisation (:meth:`_initialize_at`)
+        self._restored = None
         #: (constraint object, target, activation time, activation value) of the active moving targets not compiled
         self._moving = []
         self._observer = None
@@ -326,9 +327,11 @@ class ExudynSystem(ItemBuilder):
 
     def save(self) -> _Snapshot:
         """Snapshot of the complete state (coordinates, velocities, accelerations, multipliers, contact states)."""
-        data = self.mbs.systemData
+        data, restored = self.mbs.systemData, self._restored
+        # a restored state not yet stepped from: the solver's recursion still holds the state before the restore
+        algorithmic = self._solver.GetAAlgorithmic() if restored is None else restored.algorithmic
         # Exudyn's getters return fresh arrays: nothing to copy
-        return _Snapshot(data.GetSystemState(), data.GetODE2Coordinates_tt(), data.GetTime(), self._mode == "restart")
+        return _Snapshot(data.GetSystemState(), data.GetODE2Coordinates_tt(), data.GetTime(), self._mode, algorithmic)
 
     def observed_state(self, t: float, phase: str) -> tuple[StepState, list]:
         """The model state reached at ``t`` and Exudyn's whole state (one read: the observer's, once a step)."""
@@ -343,7 +346,8 @@ class ExudynSystem(ItemBuilder):
         one; after a Newton failure, that of the step before the failed one.
         """
         data, start = self._data, exu.ConfigurationType.StartOfStep
-        return _Snapshot(data.GetSystemState(start), data.GetODE2Coordinates_tt(start), t, self._mode == "restart")
+        algorithmic = self._solver.GetStartOfStepStateAAlgorithmic()
+        return _Snapshot(data.GetSystemState(start), data.GetODE2Coordinates_tt(start), t, self._mode, algorithmic)
 
     def restore(self, snapshot: _Snapshot):
         data = self.mbs.systemData
@@ -352,7 +356,7 @@ class ExudynSystem(ItemBuilder):
         data.SetODE2Coordinates_tt(snapshot.accelerations)
         data.SetTime(snapshot.time)
         # the solver's internal step data no longer match: re-initialise at the next step
-        self._mode = "restart" if snapshot.restart else "reinit"
+        self._mode = snapshot.mode
         self._restored = snapshot
 
     def set_velocities(self, velocities: np.ndarray):
@@ -375,38 +379,33 @@ class ExudynSystem(ItemBuilder):
     def _initialize_at(self, t: float, end_time: float, steps: int):
         """Re-initialise the solver at ``t`` for ``steps`` steps up to ``end_time``.
 
-        The generalized-alpha recursion restarts from accelerations consistent with the state (the step size
-        usually changes here); after a restore the saved accelerations are kept as the state's, after a switch
-        ("restart") the consistent ones are, with what Exudyn's leave out written in
-        (:meth:`_write_prescribed_accelerations`).
+        After a restore, or to go on where the last run stopped, the generalized-alpha recursion goes on from the
+        state's own accelerations and algorithmic accelerations (the snapshot's, or the solver's): the step size may
+        change, the recursion does not depend on it. After a switch ("restart") it starts from accelerations
+        consistent with the state, with what Exudyn's leave out written in (:meth:`_write_prescribed_accelerations`).
         """
         data = self.mbs.systemData
         integration = self._simulation.timeIntegration
         integration.startTime = t
         integration.endTime = end_time
         integration.numberOfSteps = steps
-        accelerations = data.GetODE2Coordinates_tt()
         self.set_offsets(t)
         restored, self._restored = self._restored, None
-        known = self._consistent
-        if self._mode == "reinit" and known is not None and known[0] is restored and known[1:3] == (t, self.phase):
-            # the same snapshot again (the trials of an event location): its consistent accelerations are known,
-            # and computing them is most of an initialisation (90 of 130 us on a shift)
-            self._initialize_from(known[3])
+        if self._mode == "reinit":
+            accelerations = data.GetODE2Coordinates_tt()
+            # a step redone from a saved state is then the step first taken (to Newton's tolerance), and nothing is
+            # solved for (consistent accelerations cost 70-200 us on a shift)
+            algorithmic = restored.algorithmic if restored is not None else self._solver.GetAAlgorithmic()
+            self._initialize_from(algorithmic)
             data.SetODE2Coordinates_tt(accelerations)
             return
+        # a switch: the recursion restarts from accelerations consistent with the new forces and constraints
         integration.generalizedAlpha.computeInitialAccelerations = True
         self._solver.InitializeSolverInitialConditions(self.mbs, self._simulation)
         consistent = data.GetODE2Coordinates_tt()
-        prescribed = self._write_prescribed_accelerations(t, consistent)
-        if self._mode == "reinit" and restored is not None:
-            self._consistent = (restored, t, self.phase, consistent.copy())
-        if prescribed:
-            if self._mode == "restart":
-                accelerations = consistent
+        if self._write_prescribed_accelerations(t, consistent):
             self._initialize_from(consistent)
-        if self._mode != "restart" or prescribed:
-            data.SetODE2Coordinates_tt(accelerations)
+            data.SetODE2Coordinates_tt(consistent)
         self._mode = "reinit"
 
     def _initialize_from(self, accelerations: np.ndarray):
