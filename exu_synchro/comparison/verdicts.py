@@ -176,34 +176,35 @@ def unrankable(metrics: dict[str, dict[str, object]]) -> str | None:
     return None
 
 
-#: Integrator spread of each verdict metric on gearshift cases: the largest relative difference between
-#: Exudyn's generalized-alpha and RADAU5 over the five shipped 2->3 motion-law cases, rounded up to two
-#: digits (measured 2026-12-24 by ``bench/integrator_spread.py``, after RADAU5's default velocity atol went
-#: from 1e-4 to 1e-2 m/s: the time, speed and force spreads grew from 3.6-8.6e-5 to 5.6-11e-5, the wear ones
-#: stayed within 1.9e-4). RADAU5's steps follow the rounding of the BLAS library, so the table holds the
-#: larger of two measurements of the sixteenth session, on OpenBLAS's Haswell kernels and on its SkylakeX
-#: kernels (an AVX-512 machine's default), which differ by up to 2.1x; a slow test measures it again and
-#: fails when the table is below the measurement or more than three times above it. A comparison of gearshift cases
-#: widens each metric's tie tolerance to at least this spread, so a difference the two integrators do not
-#: agree on (the pin force at ring contact: 6.6 %) is not ranked.
+#: Integrator spread of each verdict metric on gearshift cases: the largest relative difference between Exudyn's
+#: generalized-alpha and RADAU5 over the five shipped 2->3 motion-law cases, rounded up to two digits (measured
+#: 2026-12-24 by ``bench/integrator_spread.py``, after RADAU5's default velocity atol went from 1e-4 to 1e-2 m/s:
+#: the time, speed and force spreads grew from 3.6-8.6e-5 to 5.6-11e-5, the wear ones stayed within 1.9e-4).
+#: RADAU5's steps follow the rounding of the BLAS library, so the table holds the larger of two measurements, on
+#: OpenBLAS's Haswell kernels and on its SkylakeX kernels (an AVX-512 machine's default), which differ by up to 2.1x
+#: (re-measured in the seventeenth session, when Exudyn's redone steps went on from the saved algorithmic
+#: accelerations: the largest move, 9.90e-5 -> 9.91e-5); a slow test measures it again and fails when the table is
+#: below the measurement or more than three times above it. A comparison of gearshift cases widens each metric's tie
+#: tolerance to at least this spread, so a difference the two integrators do not agree on (the pin force at ring
+#: contact: 6.6 %) is not ranked.
 MEASURED_INTEGRATOR_SPREAD = {
-    "shift_time": 0.00012,  # measured 7.92e-05 (Haswell kernels), 0.000112 (SkylakeX)
-    "synchronization_time": 0.00013,  # measured 9.2e-05 (Haswell kernels), 0.000127 (SkylakeX)
+    "shift_time": 0.00012,  # measured 7.95e-05 (Haswell kernels), 0.000113 (SkylakeX)
+    "synchronization_time": 0.00013,  # measured 9.24e-05 (Haswell kernels), 0.000128 (SkylakeX)
     "groove_velocity_step": 0,  # measured 0 (Haswell kernels), 0 (SkylakeX)
     "peak_groove_speed": 1.2e-06,  # measured 1.15e-06 (Haswell kernels), 1.15e-06 (SkylakeX)
-    "max_impact_speed": 9.9e-05,  # measured 9.9e-05 (Haswell kernels), 9.26e-05 (SkylakeX)
-    "peak_pin_force": 0.00012,  # measured 7.83e-05 (Haswell kernels), 0.000117 (SkylakeX)
+    "max_impact_speed": 0.0001,  # measured 9.91e-05 (Haswell kernels), 9.28e-05 (SkylakeX)
+    "peak_pin_force": 0.00012,  # measured 7.88e-05 (Haswell kernels), 0.000117 (SkylakeX)
     "pin_force_at_ring_contact": 0.067,  # measured 0.0662 (Haswell kernels), 0.066 (SkylakeX)
-    "peak_shift_force": 0.00017,  # measured 0.000107 (Haswell kernels), 0.000161 (SkylakeX)
-    "peak_cam_torque": 0.00012,  # measured 5.57e-05 (Haswell kernels), 0.000117 (SkylakeX)
+    "peak_shift_force": 0.00017,  # measured 0.000108 (Haswell kernels), 0.000162 (SkylakeX)
+    "peak_cam_torque": 0.00012,  # measured 5.58e-05 (Haswell kernels), 0.000117 (SkylakeX)
     "friction_work": 4.1e-06,  # measured 3.91e-06 (Haswell kernels), 4.05e-06 (SkylakeX)
-    "wear_pin_peak": 0.00022,  # measured 0.000127 (Haswell kernels), 0.000217 (SkylakeX)
-    "wear_pin_mean": 0.00024,  # measured 0.000135 (Haswell kernels), 0.000234 (SkylakeX)
+    "wear_pin_peak": 0.00022,  # measured 0.000131 (Haswell kernels), 0.000217 (SkylakeX)
+    "wear_pin_mean": 0.00024,  # measured 0.000136 (Haswell kernels), 0.000234 (SkylakeX)
     "pin_uniformity_index": 8.1e-05,  # measured 8.04e-05 (Haswell kernels), 7.42e-05 (SkylakeX)
-    "wear_groove_peak": 0.00014,  # measured 9.14e-05 (Haswell kernels), 0.000139 (SkylakeX)
-    "wear_groove_mean": 0.00019,  # measured 0.000147 (Haswell kernels), 0.000188 (SkylakeX)
-    "groove_uniformity_index": 0.00021,  # measured 0.000177 (Haswell kernels), 0.000201 (SkylakeX)
-    "wear_total": 0.00024,  # measured 0.000135 (Haswell kernels), 0.000234 (SkylakeX)
+    "wear_groove_peak": 0.00014,  # measured 9.18e-05 (Haswell kernels), 0.000139 (SkylakeX)
+    "wear_groove_mean": 0.00019,  # measured 0.000164 (Haswell kernels), 0.000187 (SkylakeX)
+    "groove_uniformity_index": 0.0002,  # measured 0.000195 (Haswell kernels), 0.0002 (SkylakeX)
+    "wear_total": 0.00024,  # measured 0.000136 (Haswell kernels), 0.000234 (SkylakeX)
 }
 
 
