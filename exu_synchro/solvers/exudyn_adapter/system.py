@@ -131,11 +131,12 @@ class ExudynSystem(ItemBuilder):
         self._time_loads = [(self._add_time_load(load), load) for load in model.time_loads]
         with_phase_laws = [name for name, phase in model.phases.items() if isinstance(phase.force, PhaseLaws)]
         #: the object whose force function carries the compiled phase laws: the body, or (a longer model) a massless
-        #: copy of the coordinates the laws act on, whose body coordinates are then ``_law_coordinates``
-        self._force_object, self._law_coordinates = self._body, None
+        #: copy of the coordinates the laws act on (their indices ``_law_coordinates``, matrix block ``_law_block``)
+        self._force_object, self._law_coordinates, self._law_block = self._body, None, None
         laws_on = law_coordinates(model, with_phase_laws)
         if n > COMPILED_BODY_SIZE and with_phase_laws and len(laws_on) <= COMPILED_BODY_SIZE:
             self._force_object, self._law_coordinates = self._add_law_copy(laws_on), laws_on
+            self._law_block = np.ix_(laws_on, laws_on)
         #: phase -> its PhaseLaws compiled into the force object's force function (laws on up to six coordinates)
         self._compiled_phase_forces = {}
         if n <= COMPILED_BODY_SIZE or self._law_coordinates is not None:
@@ -201,8 +202,7 @@ class ExudynSystem(ItemBuilder):
         positions, velocities = data.GetODE2Coordinates()[:n], data.GetODE2Coordinates_t()[:n]
         positions[coordinates], velocities[coordinates] = list(q), list(q_t)
         d_q, d_v = jacobian(t, positions, velocities)
-        block = np.ix_(coordinates, coordinates)
-        return -(factor_q * d_q[block] + factor_v * d_v[block])
+        return -(factor_q * d_q[self._law_block] + factor_v * d_v[self._law_block])
 
     def _constant_jacobian(self, mbs, t, item_number, q, q_t, factor_q, factor_v):
         # without a callback Exudyn differentiates the whole body numerically, one column per coordinate (measured
