@@ -45,9 +45,11 @@ when it has only constant matrices: the body always gets one (a constant zero bl
 adding K and D). A connector on a coordinate marker is differentiated over all the coordinates of the marker's node
 (17 limit stops on the 44-coordinate node: about 130 us a Newton refresh), hence the blocks.
 
-The package has two modules: :mod:`.items` imports Exudyn and assembles a model's items
-(:class:`~.items.ItemBuilder`: guides, compiled forces, compiled phase laws; the solver settings), and
-:mod:`.system` is :class:`ExudynSystem`: its state, the constraint switching and the stepping.
+The package has three modules: :mod:`.items` imports Exudyn and assembles a model's items
+(:class:`~.items.ItemBuilder`: guides, compiled forces, compiled phase laws; the solver settings),
+:mod:`.system` is :class:`ExudynSystem`: its state, the constraint switching and the stepping, and
+:mod:`.bare_runs` holds the benchmarks' bare baselines (:class:`~.bare_runs.BareRuns`: the same items
+run by Exudyn's own loop, no Python per step).
 """
 
 from .system import ExudynSystem, SolverSettings
